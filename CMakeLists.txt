@@ -12,18 +12,16 @@ endif()
 option(BURROW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BURROW_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(BURROW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BURROW_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 # asserts stay armed in RelWithDebInfo (style.md): drop the NDEBUG that CMake adds
 string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
 string(REPLACE "-DNDEBUG" "" CMAKE_C_FLAGS_RELWITHDEBINFO "${CMAKE_C_FLAGS_RELWITHDEBINFO}")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
-if(BURROW_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
-endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(BurrowSanitizers)
 include(BurrowDependencies)
 include(BurrowHelpers)
 
@@ -38,4 +36,7 @@ if(BURROW_BUILD_TESTS)
 endif()
 if(BURROW_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(BURROW_FUZZ)
+  add_subdirectory(fuzz)
 endif()
