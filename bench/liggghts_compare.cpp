@@ -1,0 +1,319 @@
+// Side-by-side speed comparison of burrow's DEM against LIGGGHTS 3.8 on the same settled bed
+// (issue 7). Three subcommands; bench/liggghts_compare.sh runs them and LIGGGHTS in one go.
+//
+//   liggghts_compare prepare <dir>            settle a ~40,000-grain bed in the chamber, save <dir>/bed.txt
+//   liggghts_compare export <dir> <steps>     write <dir>/bed.data + <dir>/in.bench for LIGGGHTS
+//   liggghts_compare run <dir> <steps> <threads> [repeats]
+//                                             load the bed, time <steps> steps, print one JSON line
+//                                             per repeat (every repeat starts from the saved bed)
+//
+// The scene (the same in both engines): quartz-sand grains of the study (G = 32 GPa, nu = 0.19,
+// 2650 kg/m3, e = 0.5, mu = 0.275), radii uniform in [0.9, 1.1] mm, in a steel chamber (floor
+// z = 0 and cylinder R_c = 45 mm; G = 74 GPa, nu = 0.265, mu_wall = 0.35 -> pair friction 0.275),
+// free rotation, g = 9.81 m/s2, dt = 0.2 T_R(r_min), skin 0.3 r_max, Hertz-Mindlin with history.
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dem_reference/bed.h"
+#include "dem_reference/engine.h"
+
+namespace {
+
+using namespace burrow::dem;
+
+constexpr int kParticles = 40000;
+constexpr double kRmin = 0.9e-3, kRmax = 1.1e-3;  // [m]
+constexpr double kChamber = 0.045;                  // [m] R_c
+constexpr double kGravity = 9.81;                   // [m/s2]
+
+DemSpec SceneSpec(double g) {
+  DemSpec s;  // defaults: the study's quartz sand grains and steel walls
+  s.r_min = kRmin;
+  s.r_max = kRmax;
+  s.gravity[2] = -g;
+  s.rotation_free = true;
+  s.planes.push_back(PlaneWall{{0, 0, 0}, {0, 0, 1}});
+  s.cylinders.push_back(CylinderWall{0, 0, kChamber});
+  return s;
+}
+
+double KineticEnergy(const DemState& s) {
+  double ke = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    ke += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    if (!s.wx.empty()) {
+      double I = 0.4 * s.mass[i] * s.radius[i] * s.radius[i];
+      ke += 0.5 * I * (s.wx[i] * s.wx[i] + s.wy[i] * s.wy[i] + s.wz[i] * s.wz[i]);
+    }
+  }
+  return ke;
+}
+
+/// Contacts at the current positions: particle pairs (overlap > 0), floor and cylinder.
+struct Geometry {
+  long pair = 0, floor = 0, cylinder = 0;
+  double virial = 0;  ///< [N m] sum over touching pairs of (x_j - x_i) . F_j (elastic normal part)
+  double top = 0;     ///< [m] highest grain top
+};
+
+Geometry Contacts(const DemModel& m, const DemState& s) {
+  Geometry g;
+  const int N = s.size();
+  // all pairs via a coarse grid (not the engine's list: independent count)
+  const double h = 2.0 * kRmax;
+  const int nxy = int(2 * kChamber / h) + 3;
+  double top = 0;
+  for (int i = 0; i < N; ++i) top = std::max(top, s.z[i] + s.radius[i]);
+  g.top = top;
+  const int nz = int(top / h) + 3;
+  auto cell = [&](double x, double y, double z) {
+    int a = std::clamp(int((x + kChamber) / h) + 1, 0, nxy - 1), b = std::clamp(int((y + kChamber) / h) + 1, 0, nxy - 1);
+    int c = std::clamp(int(z / h) + 1, 0, nz - 1);
+    return (long(c) * nxy + b) * nxy + a;
+  };
+  std::vector<std::vector<int>> grid(size_t(nxy) * nxy * nz);
+  for (int i = 0; i < N; ++i) grid[cell(s.x[i], s.y[i], s.z[i])].push_back(i);
+  for (int i = 0; i < N; ++i) {
+    int a = std::clamp(int((s.x[i] + kChamber) / h) + 1, 0, nxy - 1), b = std::clamp(int((s.y[i] + kChamber) / h) + 1, 0, nxy - 1);
+    int c = std::clamp(int(s.z[i] / h) + 1, 0, nz - 1);
+    for (int dc = std::max(0, c - 1); dc <= std::min(nz - 1, c + 1); ++dc)
+      for (int db = std::max(0, b - 1); db <= std::min(nxy - 1, b + 1); ++db)
+        for (int da = std::max(0, a - 1); da <= std::min(nxy - 1, a + 1); ++da)
+          for (int j : grid[(long(dc) * nxy + db) * nxy + da]) {
+            if (j <= i) continue;
+            double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i], dz = s.z[j] - s.z[i];
+            double d = std::sqrt(dx * dx + dy * dy + dz * dz), delta = s.radius[i] + s.radius[j] - d;
+            if (delta <= 0) continue;
+            ++g.pair;
+            double R_eff = s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]);
+            double Fn = 4.0 / 3.0 * m.grain.E_eff * std::sqrt(R_eff * delta) * delta;
+            g.virial += Fn * d;  // r . F with F along r
+          }
+    if (s.z[i] < s.radius[i]) ++g.floor;
+    if (std::hypot(s.x[i], s.y[i]) > kChamber - s.radius[i]) ++g.cylinder;
+  }
+  return g;
+}
+
+// ---- bed file: header, then per grain x y z r vx vy vz wx wy wz (round-trip precision)
+void SaveBed(const std::string& path, const DemState& s) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  std::fprintf(f, "# burrow liggghts_compare bed: N x y z r vx vy vz wx wy wz [SI]\n%d\n", s.size());
+  for (int i = 0; i < s.size(); ++i)
+    std::fprintf(f, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", s.x[i], s.y[i], s.z[i],
+                 s.radius[i], s.vx[i], s.vy[i], s.vz[i], s.wx[i], s.wy[i], s.wz[i]);
+  std::fclose(f);
+}
+
+DemState LoadBed(const DemModel& m, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path + " (run 'prepare' first)");
+  std::string line;
+  std::getline(in, line);
+  int n = 0;
+  in >> n;
+  DemState s;
+  for (int i = 0; i < n; ++i) {
+    double v[10];
+    for (double& x : v) in >> x;
+    AddParticle(m, s, v[0], v[1], v[2], v[3], v[4], v[5], v[6]);
+    s.wx[i] = v[7], s.wy[i] = v[8], s.wz[i] = v[9];
+  }
+  if (!in) throw std::runtime_error("truncated bed file " + path);
+  return s;
+}
+
+int Prepare(const std::string& dir) {
+  // fast generation: random insertion at solid fraction 0.35, fall and compaction at 20 g (overlaps
+  // stay < 2% of r), unloading to 1 g with a velocity quench, a free relaxation at 1 g, then a sort
+  const DemModel m20 = BuildDemModel(SceneSpec(20 * kGravity));
+  const DemModel m1 = BuildDemModel(SceneSpec(kGravity));
+  BedSpec bed;
+  bed.n_particles = kParticles;
+  bed.chamber_radius = kChamber;
+  bed.insertion_fraction = 0.35;
+  bed.seed = 7;
+  auto t0 = std::chrono::steady_clock::now();
+  DemState s = InsertColumn(m20, bed);
+  DemWorkspace ws;
+  double M = 0, d = 0;
+  for (int i = 0; i < s.size(); ++i) M += s.mass[i], d += 2 * s.radius[i] / s.size();
+  DemRunOptions o;
+  o.threads = 2;
+  auto report = [&](const char* phase, const DemSummary& sum, double g) {
+    double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "%s step %lld: KE/(M g d) = %.3g, contacts %lld, rebuilds %lld, max overlap %.4f r, %.0f s\n",
+                 phase, (long long)s.step, KineticEnergy(s) / (M * g * d), (long long)sum.contacts,
+                 (long long)sum.rebuilds, sum.max_overlap_ratio, el);
+  };
+  auto check = [&](const DemSummary& sum) {
+    if (sum.status != DemStatus::kOk) {
+      std::fprintf(stderr, "prepare: %s\n", sum.BriefReport().c_str());
+      std::exit(1);
+    }
+  };
+  // phase 1: 20 g until the kinetic energy has decayed
+  o.n_steps = 5000;
+  for (int chunk = 0; chunk < 60; ++chunk) {
+    DemSummary sum = DemAdvance(m20, s, ws, o);
+    check(sum);
+    report("20g", sum, 20 * kGravity);
+    if (chunk % 4 == 3) SortParticles(m20, s, ws, 2);
+    if (chunk >= 8 && KineticEnergy(s) / (M * 20 * kGravity * d) < 1e-5) break;
+  }
+  // phase 2: 1 g, velocities halved every 1000 steps while the bed unloads
+  s.forces_valid = false;
+  o.n_steps = 1000;
+  for (int chunk = 0; chunk < 30; ++chunk) {
+    DemSummary sum = DemAdvance(m1, s, ws, o);
+    check(sum);
+    for (auto* v : {&s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz})
+      for (double& x : *v) x *= 0.5;
+    s.forces_valid = false;
+    if (chunk % 5 == 4) report("1g quench", sum, kGravity);
+  }
+  // phase 3: free relaxation at 1 g (no quench)
+  o.n_steps = 5000;
+  for (int chunk = 0; chunk < 4; ++chunk) {
+    DemSummary sum = DemAdvance(m1, s, ws, o);
+    check(sum);
+    report("1g free", sum, kGravity);
+  }
+  SortParticles(m1, s, ws, 2);
+  s.id.assign(s.size(), 0);
+  for (int i = 0; i < s.size(); ++i) s.id[i] = i;
+  mkdir(dir.c_str(), 0755);
+  SaveBed(dir + "/bed.txt", s);
+  Geometry g = Contacts(m1, s);
+  double core = 0;  // bulk density in [0.2, 0.6] of the top
+  for (int i = 0; i < s.size(); ++i)
+    if (s.z[i] >= 0.2 * g.top && s.z[i] < 0.6 * g.top) core += s.mass[i];
+  double rho_b = core / (M_PI * kChamber * kChamber * 0.4 * g.top);
+  std::printf("{\"particles\": %d, \"pair_contacts\": %ld, \"floor_contacts\": %ld, \"cylinder_contacts\": %ld, "
+              "\"coordination_pairs\": %.3f, \"coordination_with_walls\": %.3f, \"bed_top_m\": %.5f, "
+              "\"porosity_core\": %.4f, \"ke_ratio\": %.3g, \"steps\": %lld, \"dt_s\": %.6g}\n",
+              s.size(), g.pair, g.floor, g.cylinder, 2.0 * g.pair / s.size(),
+              (2.0 * g.pair + g.floor + g.cylinder) / s.size(), g.top, 1 - rho_b / m1.spec.grain.density,
+              KineticEnergy(s) / (M * kGravity * d), (long long)s.step, m1.dt);
+  return 0;
+}
+
+// LIGGGHTS data file (atom_style granular: id type diameter density x y z; velocities with omega)
+// and input deck with the same material, walls, time step, skin and gravity
+int Export(const std::string& dir, long steps) {
+  const DemModel m = BuildDemModel(SceneSpec(kGravity));
+  DemState s = LoadBed(m, dir + "/bed.txt");
+  Geometry g = Contacts(m, s);
+  FILE* f = std::fopen((dir + "/bed.data").c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write bed.data");
+  std::fprintf(f, "LIGGGHTS data file: burrow liggghts_compare bed\n\n%d atoms\n2 atom types\n\n", s.size());
+  const double pad = 2e-3;
+  std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", -kChamber - pad, kChamber + pad,
+               -kChamber - pad, kChamber + pad, -pad, g.top + 10e-3);
+  std::fprintf(f, "Atoms\n\n");
+  const double rho = m.spec.grain.density;
+  for (int i = 0; i < s.size(); ++i)
+    std::fprintf(f, "%d 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2 * s.radius[i], rho, s.x[i], s.y[i], s.z[i]);
+  std::fprintf(f, "\nVelocities\n\n");
+  for (int i = 0; i < s.size(); ++i)
+    std::fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, s.vx[i], s.vy[i], s.vz[i], s.wx[i], s.wy[i],
+                 s.wz[i]);
+  std::fclose(f);
+  const Material& a = m.spec.grain;
+  const Material& w = m.spec.wall;
+  const double mu_gw = std::min(a.friction, w.friction), e_gw = std::sqrt(a.restitution * w.restitution);
+  std::ofstream in(dir + "/in.bench");
+  in.precision(17);
+  in << "# LIGGGHTS 3.8 deck written by burrow bench/liggghts_compare (export): the same bed, material,\n"
+        "# walls, time step and skin as burrow's run; the loop time of 'run' is the measurement.\n"
+        "# limitForce on: no tensile normal force, as burrow (contact.h)\n"
+        "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\n"
+        "units si\nhard_particles yes\n"
+        "read_data bed.data\n"
+     << "neighbor " << m.skin << " bin\nneigh_modify delay 0\n"
+     << "fix m1 all property/global youngsModulus peratomtype " << a.youngs_modulus << " " << w.youngs_modulus << "\n"
+     << "fix m2 all property/global poissonsRatio peratomtype " << a.poisson << " " << w.poisson << "\n"
+     << "fix m3 all property/global coefficientRestitution peratomtypepair 2 " << a.restitution << " " << e_gw << " "
+     << e_gw << " " << w.restitution << "\n"
+     << "fix m4 all property/global coefficientFriction peratomtypepair 2 " << a.friction << " " << mu_gw << " "
+     << mu_gw << " " << w.friction << "\n"
+     << "pair_style gran model hertz tangential history limitForce on\npair_coeff * *\n"
+     << "timestep " << m.dt << "\n"
+     << "fix floor all wall/gran model hertz tangential history primitive type 2 zplane 0.0 limitForce on\n"
+     << "fix chamber all wall/gran model hertz tangential history primitive type 2 zcylinder "
+     << kChamber << " 0.0 0.0 limitForce on\n"
+     << "fix gravi all gravity " << kGravity << " vector 0.0 0.0 -1.0\n"
+     << "fix integr all nve/sphere\n"
+     << "compute rke all erotate/sphere\n"
+     << "compute cn all contact/atom\ncompute ncontact all reduce sum c_cn\n"
+     << "compute sa all stress/atom pair\ncompute sv all reduce sum c_sa[1] c_sa[2] c_sa[3]\n"
+     << "variable virial equal -(c_sv[1]+c_sv[2]+c_sv[3])\n"
+     << "thermo_style custom step atoms ke c_rke c_ncontact v_virial\nthermo_modify lost ignore norm no\n"
+     << "thermo " << std::max(1L, steps / 4) << "\n"
+     << "run " << steps << "\n";
+  std::printf("{\"pair_contacts\": %ld, \"floor_contacts\": %ld, \"cylinder_contacts\": %ld, \"virial_Nm\": %.9g, "
+              "\"ke_J\": %.9g}\n",
+              g.pair, g.floor, g.cylinder, g.virial, KineticEnergy(s));
+  return 0;
+}
+
+int Run(const std::string& dir, long steps, int threads, int repeats) {
+  const DemModel m = BuildDemModel(SceneSpec(kGravity));
+  const DemState saved = LoadBed(m, dir + "/bed.txt");
+  for (int r = 0; r < repeats; ++r) {
+    DemState s = saved;
+    DemWorkspace ws;
+    DemRunOptions o;
+    o.threads = threads;
+    o.n_steps = 0;  // set-up: contact list and forces (outside the timed loop, as LIGGGHTS' setup)
+    DemSummary setup = DemAdvance(m, s, ws, o);
+    Geometry g0 = Contacts(m, s);
+    double ke0 = KineticEnergy(s);
+    o.n_steps = steps;
+    DemSummary sum = DemAdvance(m, s, ws, o);
+    if (sum.status != DemStatus::kOk) {
+      std::fprintf(stderr, "run: %s\n", sum.BriefReport().c_str());
+      return 1;
+    }
+    Geometry g1 = Contacts(m, s);
+    std::printf("{\"engine\": \"burrow\", \"threads\": %d, \"steps\": %ld, \"particles\": %d, \"wall_s\": %.6g, "
+                "\"particle_steps_per_s\": %.6g, \"contacts_start\": %lld, \"contacts_end\": %lld, "
+                "\"wall_contacts_start\": %ld, \"virial_start_Nm\": %.9g, \"ke_start_J\": %.6g, \"ke_end_J\": %.6g, "
+                "\"rebuilds\": %lld, \"max_overlap_ratio\": %.5g, \"growth\": %lld}\n",
+                threads, steps, s.size(), sum.wall_time, double(steps) * s.size() / sum.wall_time,
+                (long long)setup.contacts, (long long)sum.contacts, g0.floor + g0.cylinder, g0.virial, ke0,
+                KineticEnergy(s), (long long)sum.rebuilds, sum.max_overlap_ratio, (long long)sum.growth);
+    (void)g1;
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    std::string cmd = argc > 1 ? argv[1] : "";
+    if (cmd == "prepare" && argc == 3) return Prepare(argv[2]);
+    if (cmd == "export" && argc == 4) return Export(argv[2], std::atol(argv[3]));
+    if (cmd == "run" && (argc == 5 || argc == 6))
+      return Run(argv[2], std::atol(argv[3]), std::atoi(argv[4]), argc == 6 ? std::atoi(argv[5]) : 1);
+    std::fprintf(stderr,
+                 "usage: liggghts_compare prepare <dir> | export <dir> <steps> | run <dir> <steps> <threads> [repeats]\n");
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "liggghts_compare: %s\n", e.what());
+    return 1;
+  }
+}
