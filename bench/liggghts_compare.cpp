@@ -47,7 +47,7 @@ DemSpec SceneSpec(double g) {
   return s;
 }
 
-double KineticEnergy(const DemState& s) {
+double KineticWithSpin(const DemState& s) {
   double ke = 0;
   for (int i = 0; i < s.size(); ++i) {
     ke += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
@@ -154,7 +154,7 @@ int Prepare(const std::string& dir) {
   auto report = [&](const char* phase, const DemSummary& sum, double g) {
     double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "%s step %lld: KE/(M g d) = %.3g, contacts %lld, rebuilds %lld, max overlap %.4f r, %.0f s\n",
-                 phase, (long long)s.step, KineticEnergy(s) / (M * g * d), (long long)sum.contacts,
+                 phase, (long long)s.step, KineticWithSpin(s) / (M * g * d), (long long)sum.contacts,
                  (long long)sum.rebuilds, sum.max_overlap_ratio, el);
   };
   auto check = [&](const DemSummary& sum) {
@@ -170,7 +170,7 @@ int Prepare(const std::string& dir) {
     check(sum);
     report("20g", sum, 20 * kGravity);
     if (chunk % 4 == 3) SortParticles(m20, s, ws, 2);
-    if (chunk >= 8 && KineticEnergy(s) / (M * 20 * kGravity * d) < 1e-5) break;
+    if (chunk >= 8 && KineticWithSpin(s) / (M * 20 * kGravity * d) < 1e-5) break;
   }
   // phase 2: 1 g, velocities halved every 1000 steps while the bed unloads
   s.forces_valid = false;
@@ -205,7 +205,7 @@ int Prepare(const std::string& dir) {
               "\"porosity_core\": %.4f, \"ke_ratio\": %.3g, \"steps\": %lld, \"dt_s\": %.6g}\n",
               s.size(), g.pair, g.floor, g.cylinder, 2.0 * g.pair / s.size(),
               (2.0 * g.pair + g.floor + g.cylinder) / s.size(), g.top, 1 - rho_b / m1.spec.grain.density,
-              KineticEnergy(s) / (M * kGravity * d), (long long)s.step, m1.dt);
+              KineticWithSpin(s) / (M * kGravity * d), (long long)s.step, m1.dt);
   return 0;
 }
 
@@ -264,7 +264,7 @@ int Export(const std::string& dir, long steps) {
      << "run " << steps << "\n";
   std::printf("{\"pair_contacts\": %ld, \"floor_contacts\": %ld, \"cylinder_contacts\": %ld, \"virial_Nm\": %.9g, "
               "\"ke_J\": %.9g}\n",
-              g.pair, g.floor, g.cylinder, g.virial, KineticEnergy(s));
+              g.pair, g.floor, g.cylinder, g.virial, KineticWithSpin(s));
   return 0;
 }
 
@@ -279,7 +279,7 @@ int Run(const std::string& dir, long steps, int threads, int repeats) {
     o.n_steps = 0;  // set-up: contact list and forces (outside the timed loop, as LIGGGHTS' setup)
     DemSummary setup = DemAdvance(m, s, ws, o);
     Geometry g0 = Contacts(m, s);
-    double ke0 = KineticEnergy(s);
+    double ke0 = KineticWithSpin(s);
     o.n_steps = steps;
     DemSummary sum = DemAdvance(m, s, ws, o);
     if (sum.status != DemStatus::kOk) {
@@ -293,7 +293,7 @@ int Run(const std::string& dir, long steps, int threads, int repeats) {
                 "\"rebuilds\": %lld, \"max_overlap_ratio\": %.5g, \"growth\": %lld}\n",
                 threads, steps, s.size(), sum.wall_time, double(steps) * s.size() / sum.wall_time,
                 (long long)setup.contacts, (long long)sum.contacts, g0.floor + g0.cylinder, g0.virial, ke0,
-                KineticEnergy(s), (long long)sum.rebuilds, sum.max_overlap_ratio, (long long)sum.growth);
+                KineticWithSpin(s), (long long)sum.rebuilds, sum.max_overlap_ratio, (long long)sum.growth);
     (void)g1;
     std::fflush(stdout);
   }

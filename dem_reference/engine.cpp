@@ -112,16 +112,97 @@ void Prepare(const DemModel& model, DemState& s, DemWorkspace& ws) {
   // with skin 0.3 r; 16 leaves room for polydisperse beds
   size_t guess = size_t(N) * 16;
   for (auto* v : {&c.j, &ws.old.j, &ws.tr_pair}) v->reserve(guess);
-  for (auto* v : {&ws.pfx, &ws.pfy, &ws.pfz}) v->reserve(guess);
+  for (auto* v : {&ws.pfx, &ws.pfy, &ws.pfz, &ws.pdelta}) v->reserve(guess);
   if (model.spec.rotation_free)
-    for (auto* v : {&ws.pcx, &ws.pcy, &ws.pcz, &ws.pdelta}) v->reserve(guess);
+    for (auto* v : {&ws.pcx, &ws.pcy, &ws.pcz}) v->reserve(guess);
   if (model.tangential)
     for (auto* v : {&c.sx, &c.sy, &c.sz, &ws.old.sx, &ws.old.sy, &ws.old.sz}) v->reserve(guess);
-  for (auto* v : {&c.offset, &ws.old.offset, &ws.tr_offset, &ws.row_count, &ws.particle_cell, &ws.cell_items})
+  ws.block_start.reserve(256);
+  for (auto* v : {&c.offset, &ws.old.offset, &ws.tr_offset, &ws.row_count, &ws.particle_cell, &ws.cell_items,
+                  &ws.cross_start})
     v->reserve(N + 1);
   for (auto* v : {&c.x_ref, &c.y_ref, &c.z_ref}) v->reserve(N);
   ws.cell_start.reserve(4 * size_t(N) + 128);  // the cell count is capped at 4 N + 64
   ws.tr_fill.reserve(4 * size_t(N) + 128);
+}
+
+// Splits the particles into nt contiguous blocks of about equal work (list entries + particles)
+// for ComputeForces and finds, per row, the suffix of entries whose j lies in a later block
+// (cross entries, j > i and the row is sorted by j), and for each particle the cross entries that
+// name it, in ascending entry order. O(M), once per rebuild or thread-count change.
+void PrepareBlocks(const DemState& s, DemWorkspace& ws, int nt) {
+  const int N = s.size();
+  const ContactList& c = s.contacts;
+  const int* off = c.offset.data();
+  const int* cj = c.j.data();
+  const long M = off[N];
+  std::int64_t& g = ws.growth;
+  const int nb = std::max(1, std::min(nt, std::max(1, N)));
+  Fit(ws.block_start, size_t(nb) + 1, g);
+  ws.block_start[0] = 0;
+  for (int b = 1; b < nb; ++b) {
+    // smallest i with off[i] + i >= b (M + N) / nb (off[i] + i is increasing)
+    const long target = (M + N) * b / nb;
+    int lo = ws.block_start[b - 1], hi = N;
+    while (lo < hi) {
+      int mid = lo + (hi - lo) / 2;
+      if (off[mid] + long(mid) < target) lo = mid + 1; else hi = mid;
+    }
+    ws.block_start[b] = lo;
+  }
+  ws.block_start[nb] = N;
+  Fit(ws.cross_start, N, g);
+  Fit(ws.tr_offset, size_t(N) + 1, g);
+  std::fill(ws.tr_offset.begin(), ws.tr_offset.end(), 0);
+  for (int b = 0; b < nb; ++b) {
+    const int end = ws.block_start[b + 1];
+    for (int i = ws.block_start[b]; i < end; ++i) {
+      const int k0 = int(std::lower_bound(cj + off[i], cj + off[i + 1], end) - cj);
+      ws.cross_start[i] = k0;
+      for (int k = k0; k < off[i + 1]; ++k) ++ws.tr_offset[cj[k] + 1];
+    }
+  }
+  for (int i = 0; i < N; ++i) ws.tr_offset[i + 1] += ws.tr_offset[i];
+  Fit(ws.tr_fill, N, g);
+  std::copy(ws.tr_offset.begin(), ws.tr_offset.end() - 1, ws.tr_fill.begin());
+  Fit(ws.tr_pair, size_t(ws.tr_offset[N]), g);
+  for (int i = 0; i < N; ++i)
+    for (int k = ws.cross_start[i]; k < off[i + 1]; ++k) ws.tr_pair[ws.tr_fill[cj[k]]++] = k;
+  ws.blocks = nb;
+}
+
+// Cell grid over the particles' bounding box with cells of at least h0, at most 4 N + 64 of them
+// (the cell size grows for sparse scenes). Safe for any finite or infinite extent: the counts are
+// computed in floating point and clamped before any conversion to an integer.
+struct CellGrid {
+  double lo[3] = {0, 0, 0};
+  double inv_h = 0;
+  long n[3] = {1, 1, 1};
+  long Index(double u, int k) const {
+    double q = (u - lo[k]) * inv_h;  // >= 0; beyond the last cell: the last one; NaN: the first
+    return q >= 0.0 && q < double(n[k] - 1) ? long(q) : (q >= 0.0 ? n[k] - 1 : 0);
+  }
+  long Cell(double x, double y, double z) const { return (Index(z, 2) * n[1] + Index(y, 1)) * n[0] + Index(x, 0); }
+};
+
+CellGrid MakeGrid(const DemState& s, double h0) {
+  const int N = s.size();
+  CellGrid g;
+  double hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (int k = 0; k < 3; ++k) g.lo[k] = HUGE_VAL;
+  for (int i = 0; i < N; ++i) {
+    g.lo[0] = std::min(g.lo[0], s.x[i]), hi[0] = std::max(hi[0], s.x[i]);
+    g.lo[1] = std::min(g.lo[1], s.y[i]), hi[1] = std::max(hi[1], s.y[i]);
+    g.lo[2] = std::min(g.lo[2], s.z[i]), hi[2] = std::max(hi[2], s.z[i]);
+  }
+  const double cap = 4.0 * N + 64.0;
+  double ext[3], h = h0;
+  for (int k = 0; k < 3; ++k) ext[k] = N > 0 && std::isfinite(hi[k] - g.lo[k]) ? hi[k] - g.lo[k] : 0.0;
+  auto count = [&](int k) { return std::floor(ext[k] / h) + 1.0; };
+  for (int it = 0; it < 4000 && count(0) * count(1) * count(2) > cap; ++it) h *= 1.26;
+  for (int k = 0; k < 3; ++k) g.n[k] = long(std::clamp(count(k), 1.0, cap));
+  g.inv_h = 1.0 / h;
+  return g;
 }
 
 // rebuilds the half contact list with cells, carrying tangential history from the previous list
@@ -140,31 +221,14 @@ void Rebuild(const DemModel& model, DemState& s, DemWorkspace& ws, int nt) {
   }
   const bool had_old = c.valid && ws.old.offset.size() == size_t(N) + 1;
 
-  // grid over the bounding box; cap the cell count at 4 N by growing the cell size
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (int i = 0; i < N; ++i) {
-    lo[0] = std::min(lo[0], s.x[i]), hi[0] = std::max(hi[0], s.x[i]);
-    lo[1] = std::min(lo[1], s.y[i]), hi[1] = std::max(hi[1], s.y[i]);
-    lo[2] = std::min(lo[2], s.z[i]), hi[2] = std::max(hi[2], s.z[i]);
-  }
-  double h = model.cell_size;
-  long dims[3];
-  while (true) {
-    for (int k = 0; k < 3; ++k) dims[k] = std::max(1L, long((hi[k] - lo[k]) / h) + 1);
-    if (dims[0] * dims[1] * dims[2] <= 4L * N + 64) break;
-    h *= 1.26;
-  }
-  const long nx = dims[0], ny = dims[1], nz = dims[2], ncell = nx * ny * nz;
-  const double inv_h = 1.0 / h;
+  const CellGrid grid = MakeGrid(s, model.cell_size);
+  const long nx = grid.n[0], ny = grid.n[1], nz = grid.n[2], ncell = nx * ny * nz;
   Fit(ws.particle_cell, N, g);
   Fit(ws.cell_start, ncell + 1, g);
   Fit(ws.cell_items, N, g);
   std::fill(ws.cell_start.begin(), ws.cell_start.end(), 0);
   for (int i = 0; i < N; ++i) {
-    long cx = std::min(nx - 1, long((s.x[i] - lo[0]) * inv_h));
-    long cy = std::min(ny - 1, long((s.y[i] - lo[1]) * inv_h));
-    long cz = std::min(nz - 1, long((s.z[i] - lo[2]) * inv_h));
-    int cell = int((cz * ny + cy) * nx + cx);
+    int cell = int(grid.Cell(s.x[i], s.y[i], s.z[i]));
     ws.particle_cell[i] = cell;
     ++ws.cell_start[cell + 1];
   }
@@ -234,24 +298,16 @@ void Rebuild(const DemModel& model, DemState& s, DemWorkspace& ws, int nt) {
       }
     }
   }
-  // transposed list: for each j, the entries (i, k) that name it, in ascending entry order
-  Fit(ws.tr_offset, N + 1, g);
-  std::fill(ws.tr_offset.begin(), ws.tr_offset.end(), 0);
-  for (size_t k = 0; k < M; ++k) ++ws.tr_offset[cj[k] + 1];
-  for (int i = 0; i < N; ++i) ws.tr_offset[i + 1] += ws.tr_offset[i];
-  Fit(ws.tr_fill, N, g);
-  std::copy(ws.tr_offset.begin(), ws.tr_offset.end() - 1, ws.tr_fill.begin());
-  Fit(ws.tr_pair, M, g);
-  for (size_t k = 0; k < M; ++k) ws.tr_pair[ws.tr_fill[cj[k]]++] = int(k);
-  // pair buffers
+  // pair buffers for the entries that cross a block boundary (see ComputeForces); the overlap
+  // slot doubles as the "touching" flag, so it exists in every mode
   Fit(ws.pfx, M, g);
   Fit(ws.pfy, M, g);
   Fit(ws.pfz, M, g);
+  Fit(ws.pdelta, M, g);
   if (model.spec.rotation_free) {
     Fit(ws.pcx, M, g);
     Fit(ws.pcy, M, g);
     Fit(ws.pcz, M, g);
-    Fit(ws.pdelta, M, g);
   }
   Fit(c.x_ref, N, g);
   Fit(c.y_ref, N, g);
@@ -260,6 +316,7 @@ void Rebuild(const DemModel& model, DemState& s, DemWorkspace& ws, int nt) {
   std::copy(s.y.begin(), s.y.end(), c.y_ref.begin());
   std::copy(s.z.begin(), s.z.end(), c.z_ref.begin());
   c.valid = true;
+  PrepareBlocks(s, ws, nt);
 }
 
 struct ForceStats {
@@ -267,158 +324,235 @@ struct ForceStats {
   std::int64_t contacts = 0;
 };
 
-// pair forces into the buffer, then the per-particle gather with gravity and walls
-// when kick, the closing half kick v += dt/2 F/m (w += dt/2 T/I) is fused into the gather loop;
-// without kick (the set-up evaluation before the first step) the tangential history is not
-// advanced, as in LAMMPS (history_update = 0 during setup)
+// One pair entry (i, j > i): overlap, normal, relative contact velocity, the Hertz-Mindlin force
+// on i and the pieces of the torques. Returns false when the grains do not touch (history ends).
+struct PairOut {
+  double fx, fy, fz;  ///< [N] force on i
+  double cx, cy, cz;  ///< [N] n x F_i (rotation only)
+  double delta;       ///< [m] overlap
+};
+
+struct PairInputs {
+  const double *__restrict x, *__restrict y, *__restrict z;
+  const double *vx, *vy, *vz;  // not restrict: the sweep's kick writes them (other elements)
+  const double *wx, *wy, *wz;
+  const double *__restrict R, *__restrict m;
+  double *__restrict sx, *__restrict sy, *__restrict sz;
+  PairConstants pp;
+  double dt;
+};
+
+template <bool kRot, bool kTang>
+[[gnu::always_inline]] inline bool EvalPair(const PairInputs& in, int i, int j, int k, double& max_ratio,
+                                            std::int64_t& contacts, PairOut& o) {
+  const double Ri = in.R[i], Rj = in.R[j];
+  double dx = in.x[j] - in.x[i], dy = in.y[j] - in.y[i], dz = in.z[j] - in.z[i];
+  double d2 = dx * dx + dy * dy + dz * dz;
+  double Rs = Ri + Rj;
+  if (d2 >= Rs * Rs) {
+    if constexpr (kTang) in.sx[k] = in.sy[k] = in.sz[k] = 0.0;  // contact lost: history ends
+    return false;
+  }
+  double d = std::sqrt(d2);
+  double inv_d = 1.0 / d;
+  double nx = dx * inv_d, ny = dy * inv_d, nz = dz * inv_d;
+  double delta = Rs - d;
+  max_ratio = std::max(max_ratio, delta / std::min(Ri, Rj));
+  ++contacts;
+  double vrx = in.vx[i] - in.vx[j], vry = in.vy[i] - in.vy[j], vrz = in.vz[i] - in.vz[j];
+  if constexpr (kRot) {
+    // (l_i w_i + l_j w_j) x n
+    double li = Ri - 0.5 * delta, lj = Rj - 0.5 * delta;
+    double ax = li * in.wx[i] + lj * in.wx[j], ay = li * in.wy[i] + lj * in.wy[j], az = li * in.wz[i] + lj * in.wz[j];
+    vrx += ay * nz - az * ny;
+    vry += az * nx - ax * nz;
+    vrz += ax * ny - ay * nx;
+  }
+  double R_eff = Ri * Rj / Rs;
+  double mi = in.m[i], mj = in.m[j];
+  double m_eff = mi * mj / (mi + mj);
+  ContactOut f = HertzMindlin<kTang>(in.pp, R_eff, m_eff, nx, ny, nz, delta, vrx, vry, vrz, in.dt, in.sx + k,
+                                     in.sy + k, in.sz + k);
+  o.fx = f.fx, o.fy = f.fy, o.fz = f.fz;
+  if constexpr (kRot) {
+    o.cx = ny * f.fz - nz * f.fy;
+    o.cy = nz * f.fx - nx * f.fz;
+    o.cz = nx * f.fy - ny * f.fx;
+  }
+  o.delta = delta;
+  return true;
+}
+
+// Contact, wall and gravity forces at the current positions, into s.f (and s.t), with the closing
+// half kick v += dt/2 F/m (w += dt/2 T/I) fused in when kick is set. Without kick (the set-up
+// evaluation before the first step) the tangential history is not advanced, as in LAMMPS
+// (history_update = 0 during setup).
+//
+// Deterministic sweep (PrepareBlocks): the particles are split into contiguous blocks, one per
+// thread. Each particle's force is summed in one fixed order whatever the number of blocks:
+// gravity, then the pairs (i', i) naming it in ascending i', then its own row (i, j) in ascending j,
+// then the walls; this is the order of a serial sweep over the half list with F_i += f, F_j -= f.
+// Pairs whose j lies in a later block (cross entries, a thin layer at each block boundary of the
+// spatially sorted particles) are evaluated first into a pair buffer; then every thread seeds its
+// particles with gravity and the buffered cross contributions (these come from smaller i' than any
+// in-block pair) and sweeps its rows, accumulating directly into F_i and F_j. At the end of row i
+// every contribution to i is in (all pairs naming i have i' <= i), so its walls and its half kick
+// follow at once. Bit-identical for any thread count; no atomics, no per-thread force arrays.
 template <bool kRot, bool kTang, bool kWallTang>
 ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, int nt, bool kick) {
   const int N = s.size();
-  const double dt = kick ? model.dt : 0.0;  // history increment v_t dt
   const ContactList& c = s.contacts;
-  const int* off = c.offset.data();
-  const int* cj = c.j.data();
-  const double *x = s.x.data(), *y = s.y.data(), *z = s.z.data();
-  const double *vx = s.vx.data(), *vy = s.vy.data(), *vz = s.vz.data();
-  const double *R = s.radius.data(), *m = s.mass.data();
-  const double *wx = s.wx.data(), *wy = s.wy.data(), *wz = s.wz.data();
-  double *pfx = ws.pfx.data(), *pfy = ws.pfy.data(), *pfz = ws.pfz.data();
-  double *pcx = ws.pcx.data(), *pcy = ws.pcy.data(), *pcz = ws.pcz.data(), *pd = ws.pdelta.data();
-  double *sx = s.contacts.sx.data(), *sy = s.contacts.sy.data(), *sz = s.contacts.sz.data();
-  const PairConstants pp = model.grain;
-  double max_ratio = 0.0;
-  std::int64_t contacts = 0;
-#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : max_ratio) reduction(+ : contacts)
-  for (int i = 0; i < N; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i], Ri = R[i], mi = m[i];
-    for (int k = off[i]; k < off[i + 1]; ++k) {
-      const int j = cj[k];
-      double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
-      double d2 = dx * dx + dy * dy + dz * dz;
-      double Rs = Ri + R[j];
-      if (d2 >= Rs * Rs) {
-        pfx[k] = pfy[k] = pfz[k] = 0.0;
-        if constexpr (kRot) pcx[k] = pcy[k] = pcz[k] = pd[k] = 0.0;
-        if constexpr (kTang) sx[k] = sy[k] = sz[k] = 0.0;  // contact lost: history ends
-        continue;
-      }
-      double d = std::sqrt(d2);
-      double inv_d = 1.0 / d;
-      double nx = dx * inv_d, ny = dy * inv_d, nz = dz * inv_d;
-      double delta = Rs - d;
-      double Rj = R[j];
-      max_ratio = std::max(max_ratio, delta / std::min(Ri, Rj));
-      ++contacts;
-      double vrx = vx[i] - vx[j], vry = vy[i] - vy[j], vrz = vz[i] - vz[j];
-      double li = Ri - 0.5 * delta, lj = Rj - 0.5 * delta;
-      if constexpr (kRot) {
-        // (l_i w_i + l_j w_j) x n
-        double ax = li * wx[i] + lj * wx[j], ay = li * wy[i] + lj * wy[j], az = li * wz[i] + lj * wz[j];
-        vrx += ay * nz - az * ny;
-        vry += az * nx - ax * nz;
-        vrz += ax * ny - ay * nx;
-      }
-      double R_eff = Ri * Rj / Rs;
-      double m_eff = mi * m[j] / (mi + m[j]);
-      ContactOut f = HertzMindlin<kTang>(pp, R_eff, m_eff, nx, ny, nz, delta, vrx, vry, vrz, dt, sx + k, sy + k, sz + k);
-      pfx[k] = f.fx, pfy[k] = f.fy, pfz[k] = f.fz;
-      if constexpr (kRot) {
-        pcx[k] = ny * f.fz - nz * f.fy;
-        pcy[k] = nz * f.fx - nx * f.fz;
-        pcz[k] = nx * f.fy - ny * f.fx;
-        pd[k] = delta;
-      }
-    }
-  }
-
-  // gather: own row (+F), transposed entries (-F), gravity, walls
+  const int *__restrict off = c.offset.data();
+  const int *__restrict cj = c.j.data();
+  const int *__restrict bs = ws.block_start.data();
+  const int *__restrict xs = ws.cross_start.data();
+  const int *__restrict tro = ws.tr_offset.data();
+  const int *__restrict trp = ws.tr_pair.data();
+  const int nb = ws.blocks;
+  PairInputs in{s.x.data(),  s.y.data(),  s.z.data(),  s.vx.data(),          s.vy.data(),
+                s.vz.data(), s.wx.data(), s.wy.data(), s.wz.data(),          s.radius.data(),
+                s.mass.data(), s.contacts.sx.data(), s.contacts.sy.data(), s.contacts.sz.data(), model.grain,
+                kick ? model.dt : 0.0};
+  double *__restrict pfx = ws.pfx.data(), *__restrict pfy = ws.pfy.data(), *__restrict pfz = ws.pfz.data();
+  double *__restrict pcx = ws.pcx.data(), *__restrict pcy = ws.pcy.data(), *__restrict pcz = ws.pcz.data();
+  double *__restrict pd = ws.pdelta.data();
+  double *__restrict fx = s.fx.data(), *__restrict fy = s.fy.data(), *__restrict fz = s.fz.data();
+  double *__restrict tx = s.tx.data(), *__restrict ty = s.ty.data(), *__restrict tz = s.tz.data();
+  double *vx = s.vx.data(), *vy = s.vy.data(), *vz = s.vz.data();
+  double *wx = s.wx.data(), *wy = s.wy.data(), *wz = s.wz.data();
+  const double *__restrict x = s.x.data(), *__restrict y = s.y.data(), *__restrict z = s.z.data();
+  const double *__restrict R = s.radius.data(), *__restrict m = s.mass.data();
   const double gx = model.spec.gravity[0], gy = model.spec.gravity[1], gz = model.spec.gravity[2];
-  const int* tro = ws.tr_offset.data();
-  const int* trp = ws.tr_pair.data();
   const PairConstants pw = model.wall;
   const int n_planes = int(model.spec.planes.size());
   const int n_walls = model.n_walls();
   const PlaneWall* planes = model.spec.planes.data();
   const CylinderWall* cyl = model.spec.cylinders.data();
   double *wsx = s.contacts.wsx.data(), *wsy = s.contacts.wsy.data(), *wsz = s.contacts.wsz.data();
-  double *fx = s.fx.data(), *fy = s.fy.data(), *fz = s.fz.data();
-  double *tx = s.tx.data(), *ty = s.ty.data(), *tz = s.tz.data();
-  double max_wall = 0.0;
+  const double dt = kick ? model.dt : 0.0;
   const double half_dt = 0.5 * model.dt;
-#pragma omp parallel for schedule(static) num_threads(nt) reduction(max : max_wall)
-  for (int i = 0; i < N; ++i) {
-    const double Ri = R[i], mi = m[i];
-    double Fx = mi * gx, Fy = mi * gy, Fz = mi * gz;
-    double Tx = 0.0, Ty = 0.0, Tz = 0.0;
-    for (int k = off[i]; k < off[i + 1]; ++k) {
-      Fx += pfx[k], Fy += pfy[k], Fz += pfz[k];
-      if constexpr (kRot) {
-        double l = Ri - 0.5 * pd[k];
-        Tx += l * pcx[k], Ty += l * pcy[k], Tz += l * pcz[k];
+  double max_ratio = 0.0;
+  std::int64_t contacts = 0;
+#pragma omp parallel num_threads(nt) reduction(max : max_ratio) reduction(+ : contacts)
+  {
+    // 1. cross entries into the pair buffer
+#pragma omp for schedule(static)
+    for (int b = 0; b < nb; ++b)
+      for (int i = bs[b]; i < bs[b + 1]; ++i)
+        for (int k = xs[i]; k < off[i + 1]; ++k) {
+          PairOut p;
+          if (!EvalPair<kRot, kTang>(in, i, cj[k], k, max_ratio, contacts, p)) {
+            pd[k] = -1.0;  // not touching
+            continue;
+          }
+          pfx[k] = p.fx, pfy[k] = p.fy, pfz[k] = p.fz, pd[k] = p.delta;
+          if constexpr (kRot) pcx[k] = p.cx, pcy[k] = p.cy, pcz[k] = p.cz;
+        }
+    // 2. per block: seed with gravity and the cross pairs naming each particle, then the sweep
+#pragma omp for schedule(static)
+    for (int b = 0; b < nb; ++b) {
+      for (int i = bs[b]; i < bs[b + 1]; ++i) {
+        const double Ri = R[i], mi = m[i];
+        double Fx = mi * gx, Fy = mi * gy, Fz = mi * gz;
+        double Tx = 0.0, Ty = 0.0, Tz = 0.0;
+        for (int q = tro[i]; q < tro[i + 1]; ++q) {
+          const int k = trp[q];
+          if (pd[k] < 0.0) continue;
+          Fx -= pfx[k], Fy -= pfy[k], Fz -= pfz[k];
+          if constexpr (kRot) {
+            double l = Ri - 0.5 * pd[k];  // torque on j: l_j n x F_i (see engine.h)
+            Tx += l * pcx[k], Ty += l * pcy[k], Tz += l * pcz[k];
+          }
+        }
+        fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
+        if constexpr (kRot) tx[i] = Tx, ty[i] = Ty, tz[i] = Tz;
       }
-    }
-    for (int q = tro[i]; q < tro[i + 1]; ++q) {
-      int k = trp[q];
-      Fx -= pfx[k], Fy -= pfy[k], Fz -= pfz[k];
-      if constexpr (kRot) {
-        double l = Ri - 0.5 * pd[k];  // torque on j: l_j n x F_i (see engine.h)
-        Tx += l * pcx[k], Ty += l * pcy[k], Tz += l * pcz[k];
-      }
-    }
-    for (int w = 0; w < n_walls; ++w) {
-      double nx, ny, nz, delta;  // n from the particle to the wall
-      if (w < n_planes) {
-        const PlaneWall& p = planes[w];
-        double dist = (x[i] - p.point[0]) * p.normal[0] + (y[i] - p.point[1]) * p.normal[1] +
-                      (z[i] - p.point[2]) * p.normal[2];
-        delta = Ri - dist;
-        nx = -p.normal[0], ny = -p.normal[1], nz = -p.normal[2];
-      } else {
-        const CylinderWall& cw = cyl[w - n_planes];
-        double dx = x[i] - cw.center_x, dy = y[i] - cw.center_y;
-        double rho = std::sqrt(dx * dx + dy * dy);
-        delta = Ri - (cw.radius - rho);
-        if (!(delta > 0.0) || rho == 0.0) delta = std::min(delta, 0.0);
-        nx = rho > 0.0 ? dx / rho : 1.0, ny = rho > 0.0 ? dy / rho : 0.0, nz = 0.0;
-      }
-      size_t h = size_t(w) * N + i;
-      if (!(delta > 0.0)) {
-        if constexpr (kWallTang) wsx[h] = wsy[h] = wsz[h] = 0.0;
-        continue;
-      }
-      max_wall = std::max(max_wall, delta / Ri);
-      double vrx = vx[i], vry = vy[i], vrz = vz[i];
-      double li = Ri - 0.5 * delta;
-      if constexpr (kRot) {
-        vrx += li * (wy[i] * nz - wz[i] * ny);
-        vry += li * (wz[i] * nx - wx[i] * nz);
-        vrz += li * (wx[i] * ny - wy[i] * nx);
-      }
-      // wall pair: R* = R, m* = m (contact.h MakeWallPair); the concave cylinder uses R too
-      ContactOut f = HertzMindlin<kWallTang>(pw, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt, wsx + h, wsy + h, wsz + h);
-      Fx += f.fx, Fy += f.fy, Fz += f.fz;
-      if constexpr (kRot) {
-        Tx += li * (ny * f.fz - nz * f.fy);
-        Ty += li * (nz * f.fx - nx * f.fz);
-        Tz += li * (nx * f.fy - ny * f.fx);
-      }
-    }
-    fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
-    if constexpr (kRot) tx[i] = Tx, ty[i] = Ty, tz[i] = Tz;
-    if (kick) {
-      double a = half_dt / mi;
-      s.vx[i] += a * Fx;
-      s.vy[i] += a * Fy;
-      s.vz[i] += a * Fz;
-      if constexpr (kRot) {
-        double b = half_dt / (0.4 * mi * Ri * Ri);
-        s.wx[i] += b * Tx;
-        s.wy[i] += b * Ty;
-        s.wz[i] += b * Tz;
+      for (int i = bs[b]; i < bs[b + 1]; ++i) {
+        const double Ri = R[i], mi = m[i];
+        double Fx = fx[i], Fy = fy[i], Fz = fz[i];
+        double Tx = 0.0, Ty = 0.0, Tz = 0.0;
+        if constexpr (kRot) Tx = tx[i], Ty = ty[i], Tz = tz[i];
+        // own row, in-block part: both sides at once
+        for (int k = off[i]; k < xs[i]; ++k) {
+          const int j = cj[k];
+          PairOut p;
+          if (!EvalPair<kRot, kTang>(in, i, j, k, max_ratio, contacts, p)) continue;
+          Fx += p.fx, Fy += p.fy, Fz += p.fz;
+          fx[j] -= p.fx, fy[j] -= p.fy, fz[j] -= p.fz;
+          if constexpr (kRot) {
+            double li = Ri - 0.5 * p.delta, lj = R[j] - 0.5 * p.delta;
+            Tx += li * p.cx, Ty += li * p.cy, Tz += li * p.cz;
+            tx[j] += lj * p.cx, ty[j] += lj * p.cy, tz[j] += lj * p.cz;
+          }
+        }
+        // own row, cross part (evaluated above)
+        for (int k = xs[i]; k < off[i + 1]; ++k) {
+          if (pd[k] < 0.0) continue;
+          Fx += pfx[k], Fy += pfy[k], Fz += pfz[k];
+          if constexpr (kRot) {
+            double l = Ri - 0.5 * pd[k];
+            Tx += l * pcx[k], Ty += l * pcy[k], Tz += l * pcz[k];
+          }
+        }
+        // walls
+        for (int w = 0; w < n_walls; ++w) {
+          double nx, ny, nz, delta;  // n from the particle to the wall
+          if (w < n_planes) {
+            const PlaneWall& pl = planes[w];
+            double dist = (x[i] - pl.point[0]) * pl.normal[0] + (y[i] - pl.point[1]) * pl.normal[1] +
+                          (z[i] - pl.point[2]) * pl.normal[2];
+            delta = Ri - dist;
+            nx = -pl.normal[0], ny = -pl.normal[1], nz = -pl.normal[2];
+          } else {
+            const CylinderWall& cw = cyl[w - n_planes];
+            double dx = x[i] - cw.center_x, dy = y[i] - cw.center_y;
+            double rho = std::sqrt(dx * dx + dy * dy);
+            delta = Ri - (cw.radius - rho);
+            if (!(delta > 0.0) || rho == 0.0) delta = std::min(delta, 0.0);
+            nx = rho > 0.0 ? dx / rho : 1.0, ny = rho > 0.0 ? dy / rho : 0.0, nz = 0.0;
+          }
+          size_t h = size_t(w) * N + i;
+          if (!(delta > 0.0)) {
+            if constexpr (kWallTang) wsx[h] = wsy[h] = wsz[h] = 0.0;
+            continue;
+          }
+          max_ratio = std::max(max_ratio, delta / Ri);
+          double vrx = vx[i], vry = vy[i], vrz = vz[i];
+          double li = Ri - 0.5 * delta;
+          if constexpr (kRot) {
+            vrx += li * (wy[i] * nz - wz[i] * ny);
+            vry += li * (wz[i] * nx - wx[i] * nz);
+            vrz += li * (wx[i] * ny - wy[i] * nx);
+          }
+          // wall pair: R* = R, m* = m (contact.h MakeWallPair); the concave cylinder uses R too
+          ContactOut f =
+              HertzMindlin<kWallTang>(pw, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt, wsx + h, wsy + h, wsz + h);
+          Fx += f.fx, Fy += f.fy, Fz += f.fz;
+          if constexpr (kRot) {
+            Tx += li * (ny * f.fz - nz * f.fy);
+            Ty += li * (nz * f.fx - nx * f.fz);
+            Tz += li * (nx * f.fy - ny * f.fx);
+          }
+        }
+        fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
+        if constexpr (kRot) tx[i] = Tx, ty[i] = Ty, tz[i] = Tz;
+        if (kick) {
+          // no later row reads v_i or w_i (rows i' > i name only j > i'), so the kick can go now
+          double a = half_dt / mi;
+          vx[i] += a * Fx;
+          vy[i] += a * Fy;
+          vz[i] += a * Fz;
+          if constexpr (kRot) {
+            double bq = half_dt / (0.4 * mi * Ri * Ri);
+            wx[i] += bq * Tx;
+            wy[i] += bq * Ty;
+            wz[i] += bq * Tz;
+          }
+        }
       }
     }
   }
-  return ForceStats{std::max(max_ratio, max_wall), contacts};
+  return ForceStats{max_ratio, contacts};
 }
 
 using ForceFn = ForceStats (*)(const DemModel&, DemState&, DemWorkspace&, int, bool);
@@ -509,9 +643,12 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
       fail(DemStatus::kNonFinite, "non-finite position of particle " + std::to_string(i) + " at the start");
       return sum;
     }
-  if (!s.contacts.valid || s.contacts.offset.size() != size_t(N) + 1) {
-    Rebuild(model, s, ws, nt);
+  if (!s.contacts.valid || s.contacts.offset.size() != size_t(N) + 1 || ws.pdelta.size() != s.contacts.j.size() ||
+      ws.cross_start.size() != size_t(N)) {
+    Rebuild(model, s, ws, nt);  // (also when the workspace does not mirror the state's list)
     ++sum.rebuilds;
+  } else if (ws.blocks != std::min(nt, N)) {
+    PrepareBlocks(s, ws, nt);  // another thread count than the list was built for
   }
   if (!s.forces_valid) {
     ForceStats fs = forces(model, s, ws, nt, false);
@@ -559,16 +696,10 @@ void SortParticles(const DemModel& model, DemState& s, DemWorkspace& ws, int thr
   const int nt = Threads(o, N);
   Prepare(model, s, ws);
   if (!s.contacts.valid || s.contacts.offset.size() != size_t(N) + 1) Rebuild(model, s, ws, nt);
-  // cell key per particle (cells of the model's cell size over the bounding box)
-  double lo[3] = {1e300, 1e300, 1e300};
-  for (int i = 0; i < N; ++i) lo[0] = std::min(lo[0], s.x[i]), lo[1] = std::min(lo[1], s.y[i]), lo[2] = std::min(lo[2], s.z[i]);
-  double hi[3] = {-1e300, -1e300, -1e300};
-  for (int i = 0; i < N; ++i) hi[0] = std::max(hi[0], s.x[i]), hi[1] = std::max(hi[1], s.y[i]), hi[2] = std::max(hi[2], s.z[i]);
-  const double h = model.cell_size;
-  const long nx = long((hi[0] - lo[0]) / h) + 1, ny = long((hi[1] - lo[1]) / h) + 1;
+  // cell key per particle (cells of the model's cell size over the bounding box, capped as in Rebuild)
+  const CellGrid grid = MakeGrid(s, model.cell_size);
   std::vector<long> key(N);
-  for (int i = 0; i < N; ++i)
-    key[i] = (long((s.z[i] - lo[2]) / h) * ny + long((s.y[i] - lo[1]) / h)) * nx + long((s.x[i] - lo[0]) / h);
+  for (int i = 0; i < N; ++i) key[i] = grid.Cell(s.x[i], s.y[i], s.z[i]);
   std::vector<int> perm(N), inv(N);  // perm[new] = old
   for (int i = 0; i < N; ++i) perm[i] = i;
   std::stable_sort(perm.begin(), perm.end(), [&](int a, int b) { return key[a] < key[b]; });

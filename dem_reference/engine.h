@@ -5,9 +5,11 @@
 //   v += dt/2 F/m (w += dt/2 T/I); x += dt v; rebuild the contact list if any particle moved more
 //   than skin/2 since the last rebuild; F, T = contact + wall + gravity forces at the new x and the
 //   half-step v; v += dt/2 F/m (w += dt/2 T/I).
-// Determinism: every pair force is computed once into its own slot of a pair buffer; each particle
-// then sums its pair slots in a fixed order (its own half-list row, then a transposed list), so the
-// result is bit-identical for any thread count. No atomics, no per-thread force arrays.
+// Determinism: every pair force is computed once; each particle sums its contributions in one fixed
+// order (gravity, the pairs naming it, its own half-list row, walls) whatever the thread count:
+// threads sweep contiguous blocks of the sorted particles accumulating F_i and F_j directly, and
+// only the pairs that cross a block boundary go through a pair buffer (engine.cpp ComputeForces).
+// Bit-identical for any thread count. No atomics, no per-thread force arrays.
 // Tangential contact (LIGGGHTS hertz/history): the displacement xi is rotated into the current
 // tangent plane keeping its length, incremented by v_t dt; F_t = -S_t xi - g_t v_t, capped at
 // mu F_n (then xi is reset to match the capped force). Lever arm to the contact point: r - delta/2.
@@ -23,14 +25,18 @@
 
 namespace burrow::dem {
 
-/// Scratch owned by the caller: cells, transposed contact list, pair force buffers, the previous
-/// contact list for carrying history. Sized before the step loop; growth is counted in the summary.
+/// Scratch owned by the caller: cells, the thread blocks of the force sweep with their cross-block
+/// pair buffers, the previous contact list for carrying history. Sized before the step loop; growth
+/// is counted in the summary. A workspace belongs to one state (it mirrors the state's contact list).
 struct DemWorkspace {
   std::vector<int> cell_start, cell_items, particle_cell, row_count;
-  std::vector<int> tr_offset, tr_pair, tr_fill;  ///< transposed list: pairs where a particle is j
-  std::vector<double> pfx, pfy, pfz;            ///< [N] force on i per pair entry
-  std::vector<double> pcx, pcy, pcz;            ///< [N] n x F_i per entry (rotation only)
-  std::vector<double> pdelta;                   ///< [m] overlap per entry (rotation only)
+  std::vector<int> block_start;  ///< [blocks+1] first particle of each thread block
+  std::vector<int> cross_start;  ///< [N] first entry of row i whose j lies in a later block
+  std::vector<int> tr_offset, tr_pair, tr_fill;  ///< cross entries naming each particle (CSR, ascending)
+  std::vector<double> pfx, pfy, pfz;            ///< [N] force on i per cross entry
+  std::vector<double> pcx, pcy, pcz;            ///< [N] n x F_i per cross entry (rotation only)
+  std::vector<double> pdelta;                   ///< [m] overlap per cross entry; < 0: not touching
+  int blocks = 0;                               ///< thread blocks the cross structure was built for
   ContactList old;                              ///< previous list while carrying history
   std::int64_t growth = 0;                      ///< capacity growths inside the step loop
 };
