@@ -5,6 +5,8 @@ add_library(burrow_dem
   model.cpp
   particles.cpp
   bed.cpp
+  bed_prepare.cpp
+  bed_io.cpp
 )
 add_library(burrow::dem ALIAS burrow_dem)
 target_include_directories(burrow_dem PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@ add_executable(burrow
   cmd_bench.cpp
   cmd_calibrate.cpp
   cmd_dataset.cpp
+  cmd_dem.cpp
   cmd_cavity.cpp
   cmd_keys.cpp
   cmd_paper.cpp

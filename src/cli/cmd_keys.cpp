@@ -11,6 +11,7 @@ namespace burrow::cli {
 namespace {
 
 std::string DefaultText(const ParamDef& p) {
+  if (p.kind == ParamKind::RealList) return p.default_text;
   if (p.kind == ParamKind::Choice || p.kind == ParamKind::Text)
     return p.default_text.empty() ? "-" : "\"" + p.default_text + "\"";
   return p.HasDefault() ? FormatValue(p.default_value) : "-";

@@ -18,6 +18,7 @@ void AddBenchCommand(CLI::App& app);
 void AddDatasetCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);
 void AddSizeCommand(CLI::App& app);
+void AddDemCommand(CLI::App& app);
 
 /// The Markdown table of docs/scenes.md.
 std::string SceneKeysMarkdown();

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   burrow::cli::AddDatasetCommand(app);
   burrow::cli::AddSweepCommand(app);
   burrow::cli::AddSizeCommand(app);
+  burrow::cli::AddDemCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

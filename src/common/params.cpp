@@ -16,6 +16,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 #define REAL(path) +[](Scene& s) -> double* { return &s.path; }
 #define INT(path) +[](Scene& s) -> int* { return &s.path; }
 #define TEXT(path) +[](Scene& s) -> std::string* { return &s.path; }
+#define LIST(path) +[](Scene& s) -> std::vector<double>* { return &s.path; }
 
 ParamDef Real(std::string key, std::string unit, double to_si, double def, double lo, bool lo_open,
               double hi, bool hi_open, std::string doc, double* (*acc)(Scene&)) {
@@ -46,6 +47,20 @@ ParamDef Choice(std::string key, std::vector<std::string> choices, std::string d
   p.key = std::move(key), p.kind = ParamKind::Choice, p.unit = "-", p.to_si = 1.0;
   p.default_value = kNone, p.choices = std::move(choices), p.default_text = std::move(def);
   p.doc = std::move(doc), p.text = acc;
+  return p;
+}
+// a TOML array of numbers, each in the range; default in TOML syntax
+ParamDef RealList(std::string key, std::string unit, std::string def, double lo, bool lo_open, double hi,
+                  bool hi_open, std::string doc, std::vector<double>* (*acc)(Scene&)) {
+  ParamDef p{};
+  p.key = std::move(key), p.kind = ParamKind::RealList, p.unit = std::move(unit), p.to_si = 1.0;
+  p.default_value = kNone, p.default_text = std::move(def);
+  p.lower = lo, p.upper = hi, p.lower_open = lo_open, p.upper_open = hi_open;
+  p.doc = std::move(doc), p.list = acc;
+  return p;
+}
+ParamDef WithUnit(ParamDef p, std::string unit) {
+  p.unit = std::move(unit);
   return p;
 }
 ParamDef InGroup(ParamDef p, std::string group) {
@@ -192,12 +207,75 @@ std::vector<ParamDef> BuildTable() {
            "iota: share of the tip anchor force lost when the shaft contracts fully (SC)", REAL(rom.interaction)),
       Integer("rom.quadrature_points", 4, 1, 20, "Gauss-Legendre points along an anchor's length",
               INT(rom.quadrature_points)),
+
+      // DEM reference solver (docs/dem.md). Grain density, friction, mean size and the target
+      // porosity are soil.particle_density, soil.friction, soil.d50 and soil.porosity.
+      Positive("dem.grain_shear_modulus", "Pa", 32e9, 1e12, "grain shear modulus G (Table 1)",
+               REAL(dem.grain_shear_modulus)),
+      Real("dem.grain_poisson", "-", 1.0, 0.19, 0.0, false, 0.5, true, "grain Poisson's ratio nu (Table 1)",
+           REAL(dem.grain_poisson)),
+      Real("dem.restitution", "-", 1.0, 0.5, 0.0, true, 1.0, false,
+           "normal coefficient of restitution e of grain-grain and grain-wall contacts (sets the Hertz damping)",
+           REAL(dem.restitution)),
+      Positive("dem.wall_shear_modulus", "Pa", 74e9, 1e12, "chamber wall shear modulus (steel, Table 1 probe row)",
+               REAL(dem.wall_shear_modulus)),
+      Real("dem.wall_poisson", "-", 1.0, 0.265, 0.0, false, 0.5, true, "chamber wall Poisson's ratio",
+           REAL(dem.wall_poisson)),
+      Real("dem.wall_friction", "-", 1.0, 0.0, 0.0, false, 2.0, false,
+           "grain-chamber wall friction (0: frictionless boundaries, Sec. 2)", REAL(dem.wall_friction)),
+      Real("dem.size_ratio", "-", 1.0, 1.5, 1.0, false, 10.0, false,
+           "d_max / d_min: diameters uniform in [d_min, d_max] around each zone's mean diameter",
+           REAL(dem.size_ratio)),
+      RealList("dem.zone_radii", "-", "[0.2, 0.3143, 0.4571, 0.6, 1]", 0.0, true, 1.0, false,
+               "PRM zones: outer radius of each zone / chamber radius, increasing, last = 1 (Sec. 2: 7, 4, 5, 5, 14 cm)",
+               LIST(dem.zone_radii)),
+      RealList("dem.zone_scales", "-", "[35, 53, 79, 95, 113]", 0.0, true, 1e4, false,
+               "PRM particle scaling factor n_i of each zone: mean diameter = n_i soil.d50 dem.particle_scale",
+               LIST(dem.zone_scales)),
+      Real("dem.chamber_scale", "-", 1.0, 1.0, 0.0, true, 10.0, false,
+           "compaction: the DEM chamber (and bed) is chamber_scale x chamber.diameter, chamber.height",
+           REAL(dem.chamber_scale)),
+      Real("dem.particle_scale", "-", 1.0, 1.0, 0.0, true, 100.0, false,
+           "compaction: every particle diameter x particle_scale (on top of the zone factors)",
+           REAL(dem.particle_scale)),
+      Real("dem.stiffness_scale", "-", 1.0, 1.0, 0.0, true, 1.0, false,
+           "compaction G_scale: grain and wall shear moduli x G_scale (dt ~ G_scale^-1/2, overlaps ~ G_scale^-2/3)",
+           REAL(dem.stiffness_scale)),
+      Real("dem.time_step_safety", "-", 1.0, 0.2, 0.0, true, 0.5, false,
+           "time step = safety x Rayleigh time of the smallest grain", REAL(dem.time_step_safety)),
+      Choice("dem.rotation", {"restricted", "free"}, "restricted",
+             "grain rotation: fully restricted (Sec. 2) or free", TEXT(dem.rotation)),
+      Real("dem.settle_friction", "-", 1.0, 0.1, 0.0, false, 2.0, false,
+           "grain friction during the first settling (lower: denser bed), then soil.friction; <= soil.friction",
+           REAL(dem.settle_friction)),
+      Real("dem.porosity_tolerance", "-", 1.0, 0.02, 0.0, true, 0.2, false,
+           "the bed is flagged (status porosity_off_target) when |core porosity - soil.porosity| exceeds this",
+           REAL(dem.porosity_tolerance)),
+      Real("dem.settle_ke_ratio", "-", 1.0, 1e-6, 0.0, true, 0.1, false,
+           "a settling phase ends when kinetic energy / (total mass |g| mean diameter) < this",
+           REAL(dem.settle_ke_ratio)),
+      WithUnit(Integer("dem.settle_max_steps", 2000000, 1000, 2e9, "step limit of each settling phase",
+                       INT(dem.settle_max_steps)), "steps"),
+      Real("dem.insertion_fraction", "-", 1.0, 0.2, 0.0, true, 0.35, false,
+           "solid fraction of the random insertion cloud above the floor", REAL(dem.insertion_fraction)),
+      Real("dem.impact_overlap", "-", 1.0, 0.01, 0.0, true, 0.04, false,
+           "deposition speed cap: grains move at most at the speed whose Hertz impact overlap is this x r_min",
+           REAL(dem.impact_overlap)),
+      Integer("dem.seed", 1, 0, 2147483647, "random seed of the insertion", INT(dem.seed)),
+      Integer("dem.threads", 0, 0, 1024, "OpenMP threads (0: all available); burrow dem --threads overrides",
+              INT(dem.threads)),
+      WithUnit(Integer("dem.checkpoint_every", 50000, 0, 2e9,
+                       "checkpoint interval while settling, written atomically to the run folder (0: off)",
+                       INT(dem.checkpoint_every)), "steps"),
+      WithUnit(Integer("dem.vtk_every", 0, 0, 2e9, "VTK particle snapshot interval (0: only the final bed)",
+                       INT(dem.vtk_every)), "steps"),
   };
 }
 
 #undef REAL
 #undef INT
 #undef TEXT
+#undef LIST
 
 std::string Num(double v) { return FormatValue(v); }
 
@@ -206,6 +284,11 @@ std::string Num(double v) { return FormatValue(v); }
 std::string ParamDef::RangeText() const {
   if (kind == ParamKind::Choice) return "one of " + Join(choices, ", ");
   if (kind == ParamKind::Text) return "text";
+  if (kind == ParamKind::RealList) {
+    ParamDef element = *this;
+    element.kind = ParamKind::Real;
+    return "list, each " + element.RangeText();
+  }
   std::string u = (unit == "-") ? "" : " " + unit;
   if (lower_open && upper == kInf) return "> " + Num(lower) + u;
   return std::string("in ") + (lower_open ? "(" : "[") + Num(lower) + ", " + Num(upper) +

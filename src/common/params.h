@@ -12,7 +12,9 @@
 
 namespace burrow {
 
-enum class ParamKind { Real, Integer, Choice, Text };
+/// RealList: a TOML array of numbers (e.g. the DEM's PRM zone radii); each element is checked
+/// against [lower, upper]; the default is default_text in TOML syntax ("[0.2, 1]").
+enum class ParamKind { Real, Integer, Choice, Text, RealList };
 
 struct ParamDef {
   std::string key;   ///< dotted TOML path, e.g. "probe.shaft_diameter"
@@ -29,6 +31,7 @@ struct ParamDef {
   double* (*real)(Scene&) = nullptr;
   int* (*integer)(Scene&) = nullptr;
   std::string* (*text)(Scene&) = nullptr;
+  std::vector<double>* (*list)(Scene&) = nullptr;  ///< RealList: values * to_si
 
   bool HasDefault() const {
     return (kind == ParamKind::Real || kind == ParamKind::Integer) ? !std::isnan(default_value)

@@ -18,6 +18,8 @@ struct Given {
   enum class Type { Integer, Float, String, Bool, Table, Array, Other } type = Type::Other;
   double number = 0.0;
   std::string text;
+  std::vector<double> numbers;  // an array whose elements are all numbers
+  bool numeric_array = false;
   ValueSource source = ValueSource::File;
   std::string where;  // "line 3" or "--set"
 };
@@ -35,8 +37,17 @@ Given FromNode(const toml::node& node, ValueSource source, std::string where) {
     g.type = Given::Type::String, g.text = s->get();
   } else if (auto b = node.as_boolean()) {
     g.type = Given::Type::Bool, g.text = b->get() ? "true" : "false";
-  } else if (node.is_array()) {
+  } else if (auto arr = node.as_array()) {
     g.type = Given::Type::Array, g.text = "[...]";
+    g.numeric_array = true;
+    std::vector<std::string> parts;
+    for (auto&& el : *arr) {
+      if (auto ei = el.as_integer()) g.numbers.push_back(static_cast<double>(ei->get()));
+      else if (auto ef = el.as_floating_point()) g.numbers.push_back(ef->get());
+      else g.numeric_array = false;
+      if (g.numeric_array) parts.push_back(FormatValue(g.numbers.back()));
+    }
+    if (g.numeric_array) g.text = "[" + Join(parts, ", ") + "]";
   } else if (node.is_table()) {
     g.type = Given::Type::Table, g.text = "{...}";
   }
@@ -146,6 +157,25 @@ void Apply(const ParamDef& p, const Given& g, Scene& scene, ResolvedValue& rv) {
       if (p.text) *p.text(scene) = word;
       break;
     }
+    case ParamKind::RealList: {
+      if (g.type != Given::Type::Array || !g.numeric_array || g.numbers.empty())
+        throw InputError(p.key + " = " + g.text + Where(g) + ": must be a non-empty list of numbers, " +
+                         p.RangeText() + ", e.g. " + p.default_text);
+      for (size_t i = 0; i < g.numbers.size(); ++i) {
+        try {
+          p.Check(g.numbers[i], g.where);
+        } catch (const InputError& e) {
+          throw InputError("element " + std::to_string(i + 1) + " of " + e.what());
+        }
+      }
+      rv.text = g.text;
+      if (p.list) {
+        std::vector<double>& v = *p.list(scene);
+        v.clear();
+        for (double x : g.numbers) v.push_back(x * p.to_si);
+      }
+      break;
+    }
     case ParamKind::Text:
       if (g.type != Given::Type::String)
         throw InputError(p.key + " = " + g.text + Where(g) + ": must be a string, not " + TypeName(g.type));
@@ -190,6 +220,10 @@ LoadedScene Resolve(std::map<std::string, Given> given, const std::vector<std::s
     } else if (p.kind == ParamKind::Text) {
       rv.text = p.default_text;
       if (p.text) *p.text(out.scene) = p.default_text;
+    } else if (p.kind == ParamKind::RealList) {
+      toml::table parsed = toml::parse("v = " + p.default_text);
+      Given d = FromNode(*parsed.get("v"), ValueSource::Default, "");
+      Apply(p, d, out.scene, rv);
     } else {
       Given d;
       d.source = ValueSource::Default;
@@ -249,6 +283,41 @@ void ValidateScene(const Scene& s) {
     fail("cycle.target_depth = " + m(s.cycle.target_depth) + ": must be 0 (off) or > ip.depth = " + m(s.ip.depth));
   if (s.cycle.target_depth >= s.chamber.height)
     fail("cycle.target_depth = " + m(s.cycle.target_depth) + ": must be < chamber.height = " + m(s.chamber.height));
+
+  // DEM: PRM zones, compaction and settling (docs/dem.md)
+  const DemSceneSpec& d = s.dem;
+  auto list = [](const std::vector<double>& v) {
+    std::vector<std::string> parts;
+    for (double x : v) parts.push_back(FormatValue(x));
+    return "[" + Join(parts, ", ") + "]";
+  };
+  if (d.zone_radii.size() != d.zone_scales.size())
+    fail("dem.zone_scales = " + list(d.zone_scales) + ": must have one scaling factor per zone of dem.zone_radii = " +
+         list(d.zone_radii) + " (" + std::to_string(d.zone_radii.size()) + " zones)");
+  for (size_t i = 1; i < d.zone_radii.size(); ++i)
+    if (!(d.zone_radii[i] > d.zone_radii[i - 1]))
+      fail("dem.zone_radii = " + list(d.zone_radii) + ": must be increasing (zone " + std::to_string(i + 1) +
+           " ends at " + FormatValue(d.zone_radii[i]) + " <= " + FormatValue(d.zone_radii[i - 1]) + ")");
+  if (!d.zone_radii.empty() && d.zone_radii.back() != 1.0)
+    fail("dem.zone_radii = " + list(d.zone_radii) + ": the last zone must end at the chamber wall (last value 1)");
+  if (d.settle_friction > s.soil.friction)
+    fail("dem.settle_friction = " + FormatValue(d.settle_friction) + ": must be <= soil.friction = " +
+         FormatValue(s.soil.friction) + " (settling friction is the reduced one)");
+  // every zone must hold its coarsest grain across its width, and the chamber several of them
+  const double Rc = 0.5 * s.chamber.diameter * d.chamber_scale;
+  const double k = d.size_ratio;
+  for (size_t i = 0; i < d.zone_radii.size() && i < d.zone_scales.size(); ++i) {
+    double d_max = d.zone_scales[i] * s.soil.d50 * d.particle_scale * 2.0 * k / (1.0 + k);
+    double width = Rc * (d.zone_radii[i] - (i == 0 ? 0.0 : d.zone_radii[i - 1]));
+    if (d_max > width)
+      fail("dem.zone_scales = " + list(d.zone_scales) + ": zone " + std::to_string(i + 1) + " is " + m(width) +
+           " wide (dem.chamber_scale x chamber.diameter / 2 x zone width) but its largest grain is " + m(d_max) +
+           " (zone factor x soil.d50 x dem.particle_scale x 2 k / (1 + k)): use fewer zones, smaller factors or a larger chamber");
+    if (d_max > 0.5 * s.chamber.height * d.chamber_scale)
+      fail("dem.zone_scales = " + list(d.zone_scales) + ": zone " + std::to_string(i + 1) + "'s largest grain " +
+           m(d_max) + " exceeds half the DEM bed height dem.chamber_scale x chamber.height = " +
+           m(s.chamber.height * d.chamber_scale));
+  }
 }
 
 Scene DefaultScene() { return LoadSceneFromString("", "defaults").scene; }

@@ -94,6 +94,36 @@ struct RomSpec {
   int quadrature_points = {};         ///< [-] Gauss-Legendre points along an anchor
 };
 
+/// The DEM reference solver's scene fields (dem_reference/, docs/dem.md). The grain density,
+/// friction, mean size and the target porosity come from soil.* (particle_density, friction, d50,
+/// porosity); the chamber from chamber.*; these are the DEM-only inputs.
+struct DemSceneSpec {
+  double grain_shear_modulus = {};  ///< [Pa] grain shear modulus G (Table 1: 32 GPa)
+  double grain_poisson = {};        ///< [-] grain Poisson's ratio nu (Table 1: 0.19)
+  double restitution = {};          ///< [-] normal coefficient of restitution (grain-grain and grain-wall)
+  double wall_shear_modulus = {};   ///< [Pa] chamber wall shear modulus (steel, Table 1 probe: 74 GPa)
+  double wall_poisson = {};         ///< [-] chamber wall Poisson's ratio (0.265)
+  double wall_friction = {};        ///< [-] grain-chamber wall friction (0: frictionless, Sec. 2)
+  double size_ratio = {};           ///< [-] d_max / d_min of the uniform diameter distribution in a zone
+  std::vector<double> zone_radii;   ///< [-] PRM zone outer radii / chamber radius, increasing, last = 1
+  std::vector<double> zone_scales;  ///< [-] PRM particle scaling factor per zone (mean d = n d50)
+  double chamber_scale = {};        ///< [-] compaction: DEM chamber = chamber_scale x (D_C, H_C)
+  double particle_scale = {};       ///< [-] compaction: every particle size x particle_scale
+  double stiffness_scale = {};      ///< [-] compaction G_scale: grain and wall G x G_scale
+  double time_step_safety = {};     ///< [-] dt = safety x Rayleigh time of the smallest grain
+  std::string rotation = {};        ///< "restricted" (Sec. 2) or "free"
+  double settle_friction = {};      ///< [-] grain friction during the first settling (then soil.friction)
+  double porosity_tolerance = {};   ///< [-] |n_core - soil.porosity| allowed before the bed is flagged
+  double settle_ke_ratio = {};      ///< [-] settled when E_kin / (M |g| d_mean) < this
+  int settle_max_steps = {};        ///< [steps] per settling phase
+  double insertion_fraction = {};   ///< [-] solid fraction of the dilute insertion cloud
+  double impact_overlap = {};       ///< [-] deposition speed cap: Hertz impact overlap / r_min at the cap
+  int seed = {};                    ///< [-] insertion random seed
+  int threads = {};                 ///< [-] OpenMP threads (0: all); --threads overrides
+  int checkpoint_every = {};        ///< [steps] checkpoint interval while settling (0: off)
+  int vtk_every = {};               ///< [steps] VTK snapshot interval (0: only the final bed)
+};
+
 struct Scene {
   std::string title;  ///< free text
   Gravity gravity;      ///< resolved from gravity.N, gravity.g or gravity.body
@@ -103,6 +133,7 @@ struct Scene {
   IpSpec ip;
   CycleSpec cycle;
   RomSpec rom;
+  DemSceneSpec dem;
 };
 
 /// Where a resolved value came from, for the "resolved inputs" listing.

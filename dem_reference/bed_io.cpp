@@ -1,0 +1,237 @@
+#include "dem_reference/bed_io.h"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <type_traits>
+
+#include "common/error.h"
+#include "common/output.h"
+
+namespace burrow::dem {
+namespace {
+
+constexpr char kMagic[8] = {'B', 'U', 'R', 'R', 'B', 'E', 'D', '\0'};
+
+std::uint64_t Fnv1a(const char* data, size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+class Writer {
+ public:
+  template <class T>
+  void Put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  template <class T>
+  void PutVec(const std::vector<T>& v) {
+    Put(std::uint64_t(v.size()));
+    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void PutStr(const std::string& s) {
+    Put(std::uint64_t(s.size()));
+    out_ += s;
+  }
+  std::string& str() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& b, size_t end) : b_(b), end_(end) {}
+  template <class T>
+  bool Get(T& v) {
+    if (pos_ + sizeof v > end_) return false;
+    std::memcpy(&v, b_.data() + pos_, sizeof v);
+    pos_ += sizeof v;
+    return true;
+  }
+  template <class T>
+  bool GetVec(std::vector<T>& v) {
+    std::uint64_t n;
+    if (!Get(n) || n > (end_ - pos_) / sizeof(T)) return false;
+    v.resize(n);
+    if (n) std::memcpy(v.data(), b_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+    return true;
+  }
+  bool GetStr(std::string& s) {
+    std::uint64_t n;
+    if (!Get(n) || n > end_ - pos_) return false;
+    s.assign(b_.data() + pos_, n);
+    pos_ += n;
+    return true;
+  }
+  bool AtEnd() const { return pos_ == end_; }
+
+ private:
+  const std::string& b_;
+  size_t end_, pos_ = 0;
+};
+
+// the first differing "key=value" line of two inputs texts, for the message
+std::string FirstDifference(const std::string& file, const std::string& want) {
+  std::istringstream a(file), b(want);
+  std::string la, lb;
+  while (true) {
+    bool ga = bool(std::getline(a, la)), gb = bool(std::getline(b, lb));
+    if (!ga && !gb) return "inputs differ";
+    if (la != lb) return (ga ? la : "(none)") + " instead of " + (gb ? lb : "(none)");
+  }
+}
+
+}  // namespace
+
+std::string EncodeBed(const Bed& bed, BedFileKind kind, std::uint64_t key, const std::string& inputs) {
+  Writer w;
+  w.str().append(kMagic, 8);
+  w.Put(kBedFileVersion);
+  w.Put(static_cast<std::uint32_t>(kind));
+  w.Put(key);
+  w.PutStr(inputs);
+  // the bed
+  w.Put(std::int32_t(bed.phase));
+  w.Put(bed.phase_step);
+  w.Put(bed.steps[0]), w.Put(bed.steps[1]);
+  w.Put(bed.wall_time[0]), w.Put(bed.wall_time[1]);
+  w.Put(std::uint8_t(bed.settled[0])), w.Put(std::uint8_t(bed.settled[1]));
+  w.Put(bed.ke_ratio);
+  w.Put(bed.rebuilds);
+  w.Put(bed.max_overlap_ratio);
+  w.PutVec(bed.zone_of_id);
+  // the state
+  const DemState& s = bed.state;
+  w.Put(s.time);
+  w.Put(s.step);
+  for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.radius, &s.mass, &s.wx, &s.wy,
+                  &s.wz, &s.tx, &s.ty, &s.tz})
+    w.PutVec(*v);
+  w.PutVec(s.id);
+  const ContactList& c = s.contacts;
+  w.PutVec(c.offset);
+  w.PutVec(c.j);
+  for (auto* v : {&c.sx, &c.sy, &c.sz, &c.wsx, &c.wsy, &c.wsz, &c.x_ref, &c.y_ref, &c.z_ref}) w.PutVec(*v);
+  w.Put(std::uint8_t(c.valid));
+  w.Put(std::uint8_t(s.forces_valid));
+  std::uint64_t sum = Fnv1a(w.str().data(), w.str().size());
+  w.Put(sum);
+  return std::move(w.str());
+}
+
+bool DecodeBed(const std::string& b, BedFileKind kind, std::uint64_t key, const std::string& inputs, Bed* out,
+               std::string* why) {
+  auto fail = [&](const std::string& msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (b.size() < 8 + 4 + 4 + 8 + 8 || std::memcmp(b.data(), kMagic, 8) != 0) return fail("not a burrow bed file");
+  std::uint64_t stored;
+  std::memcpy(&stored, b.data() + b.size() - 8, 8);
+  if (stored != Fnv1a(b.data(), b.size() - 8)) return fail("checksum mismatch (corrupt or truncated file)");
+  Reader r(b, b.size() - 8);
+  char magic[8];
+  for (char& ch : magic) r.Get(ch);
+  std::uint32_t version = 0, k = 0;
+  std::uint64_t file_key = 0;
+  std::string file_inputs;
+  r.Get(version), r.Get(k), r.Get(file_key);
+  if (version != kBedFileVersion)
+    return fail("format version " + std::to_string(version) + ", this burrow reads " + std::to_string(kBedFileVersion));
+  if (k != static_cast<std::uint32_t>(kind))
+    return fail(std::string("a ") + (k == 1 ? "settled bed" : "checkpoint") + " file where a " +
+                (kind == BedFileKind::kSettledBed ? "settled bed" : "checkpoint") + " was expected");
+  if (!r.GetStr(file_inputs)) return fail("truncated header");
+  if (file_key != key || file_inputs != inputs)
+    return fail("made from different inputs: " + FirstDifference(file_inputs, inputs));
+  Bed bed;
+  std::int32_t phase = -1;
+  std::uint8_t s0 = 0, s1 = 0, cv = 0, fv = 0;
+  bool ok = r.Get(phase) && r.Get(bed.phase_step) && r.Get(bed.steps[0]) && r.Get(bed.steps[1]) &&
+            r.Get(bed.wall_time[0]) && r.Get(bed.wall_time[1]) && r.Get(s0) && r.Get(s1) && r.Get(bed.ke_ratio) &&
+            r.Get(bed.rebuilds) && r.Get(bed.max_overlap_ratio) && r.GetVec(bed.zone_of_id);
+  DemState& s = bed.state;
+  ok = ok && r.Get(s.time) && r.Get(s.step);
+  for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.fx, &s.fy, &s.fz, &s.radius, &s.mass, &s.wx, &s.wy,
+                  &s.wz, &s.tx, &s.ty, &s.tz})
+    ok = ok && r.GetVec(*v);
+  ok = ok && r.GetVec(s.id);
+  ContactList& c = s.contacts;
+  ok = ok && r.GetVec(c.offset) && r.GetVec(c.j);
+  for (auto* v : {&c.sx, &c.sy, &c.sz, &c.wsx, &c.wsy, &c.wsz, &c.x_ref, &c.y_ref, &c.z_ref}) ok = ok && r.GetVec(*v);
+  ok = ok && r.Get(cv) && r.Get(fv) && r.AtEnd();
+  if (!ok) return fail("truncated or malformed body");
+  // consistency, so that a well-formed but inconsistent file cannot crash the engine
+  const size_t N = s.x.size();
+  for (auto* v : {&s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.radius, &s.mass})
+    if (v->size() != N) return fail("inconsistent particle arrays");
+  if (s.id.size() != N || bed.zone_of_id.size() != N) return fail("inconsistent id arrays");
+  for (int id : s.id)
+    if (id < 0 || size_t(id) >= N) return fail("particle id out of range");
+  if (phase < 0 || phase > 3) return fail("invalid phase " + std::to_string(phase));
+  c.valid = cv != 0;
+  if (c.valid) {
+    if (c.offset.size() != N + 1 || c.offset.front() != 0 || size_t(c.offset.back()) != c.j.size())
+      return fail("inconsistent contact list");
+    for (int j : c.j)
+      if (j < 0 || size_t(j) >= N) return fail("contact index out of range");
+  }
+  s.forces_valid = fv != 0;
+  if (s.forces_valid && (s.fx.size() != N || s.fy.size() != N || s.fz.size() != N))
+    return fail("inconsistent force arrays");
+  bed.phase = phase;
+  bed.settled[0] = s0 != 0, bed.settled[1] = s1 != 0;
+  *out = std::move(bed);
+  return true;
+}
+
+void SaveBedFile(const std::string& path, const Bed& bed, BedFileKind kind, const BedSetup& setup) {
+  WriteFileAtomic(path, EncodeBed(bed, kind, setup.key, setup.inputs));
+}
+
+bool LoadBedFile(const std::string& path, BedFileKind kind, const BedSetup& setup, Bed* bed, std::string* why) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (why) *why = "no file " + path;
+    return false;
+  }
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return DecodeBed(buf.str(), kind, setup.key, setup.inputs, bed, why);
+}
+
+std::string BedToVtk(const Bed& bed, const std::string& title) {
+  const DemState& s = bed.state;
+  const int N = s.size();
+  std::ostringstream o;
+  o.precision(9);
+  std::string t = title.substr(0, 200);
+  for (char& ch : t)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  o << "# vtk DataFile Version 3.0\n" << (t.empty() ? "burrow DEM bed" : t) << "\nASCII\nDATASET POLYDATA\n";
+  o << "POINTS " << N << " double\n";
+  for (int i = 0; i < N; ++i) o << s.x[i] << ' ' << s.y[i] << ' ' << s.z[i] << '\n';
+  o << "VERTICES " << N << ' ' << 2 * N << '\n';
+  for (int i = 0; i < N; ++i) o << "1 " << i << '\n';
+  o << "POINT_DATA " << N << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
+  for (int i = 0; i < N; ++i) o << s.radius[i] << '\n';
+  o << "VECTORS velocity double\n";
+  for (int i = 0; i < N; ++i) o << s.vx[i] << ' ' << s.vy[i] << ' ' << s.vz[i] << '\n';
+  o << "SCALARS zone int 1\nLOOKUP_TABLE default\n";
+  for (int i = 0; i < N; ++i) {
+    int id = s.id[i];
+    o << (id >= 0 && size_t(id) < bed.zone_of_id.size() ? bed.zone_of_id[id] + 1 : 0) << '\n';
+  }
+  o << "SCALARS id int 1\nLOOKUP_TABLE default\n";
+  for (int i = 0; i < N; ++i) o << s.id[i] << '\n';
+  return o.str();
+}
+
+}  // namespace burrow::dem

@@ -1,0 +1,112 @@
+// Bed preparation for a scene (issue 7): the DEM set-up built from the scene's keys (chamber,
+// soil, dem.*; docs/dem.md), PRM zone insertion, settling in two friction phases, and the key of
+// the inputs that determine the bed (for the on-disk cache, bed_io.h).
+//
+// Phases (the usual way to reach a target porosity with frictional grains, e.g. Salot et al. 2009):
+//   1. settle under the scene's gravity with the reduced grain friction dem.settle_friction (lower
+//      friction packs denser) until E_kin / (M |g| d_mean) < dem.settle_ke_ratio;
+//   2. restore the real friction soil.friction (tangential springs start unloaded) and settle again
+//      to the same criterion.
+// While settling, grains faster than the deposition speed cap are slowed to it (see
+// SpeedForImpactOverlap): the cap keeps the impacts of the falling cloud within a small Hertz overlap
+// whatever the gravity, so a 15 g bed of reduced-stiffness grains does not stop on excessive overlap.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/scene.h"
+#include "dem_reference/bed.h"
+
+namespace burrow::dem {
+
+/// Everything the preparation needs, derived once from a validated scene. SI units.
+struct BedSetup {
+  DemSpec spec;                  ///< materials (real friction), walls (floor z = 0, chamber), gravity
+  double chamber_radius = 0;     ///< [m] R_c = dem.chamber_scale x chamber.diameter / 2
+  double bed_height = 0;         ///< [m] H = dem.chamber_scale x chamber.height (the bed fills the chamber)
+  std::vector<PrmZone> zones;    ///< PRM zones, centre outwards, with their particle counts
+  double target_porosity = 0;    ///< [-] soil.porosity
+  double porosity_tolerance = 0; ///< [-] dem.porosity_tolerance
+  double settle_friction = 0;    ///< [-] phase 1 grain friction
+  double friction = 0;           ///< [-] phase 2 (real) grain friction, soil.friction
+  double ke_ratio_stop = 0;      ///< [-] stopping criterion of each phase
+  std::int64_t max_steps = 0;    ///< [steps] per phase
+  std::int64_t check_every = 0;  ///< [steps] chunk between checks (speed cap, stopping test)
+  std::int64_t min_steps = 0;    ///< [steps] each phase runs at least this long
+  std::int64_t sort_every = 20000;  ///< [steps] spatial sort interval
+  double insertion_fraction = 0; ///< [-]
+  double speed_cap = 0;          ///< [m/s] deposition speed cap (dem.impact_overlap)
+  std::uint32_t seed = 1;
+  /// [-] estimated mean grain-grain overlap / radius at the floor, 2 (1.5 sigma_max / E*)^(2/3) with
+  /// sigma_max = (1 - n) rho_s |g| H (mean contact force ~ sigma d^2)
+  double static_overlap_estimate = 0;
+  std::string inputs;            ///< canonical "key=value" lines of exactly the inputs that determine the bed
+  std::uint64_t key = 0;         ///< FNV-1a 64 of `inputs`
+  int total_particles() const;
+};
+
+/// [-] limit on BedSetup::static_overlap_estimate (1% of the radius: quasi-static Hertz contacts).
+inline constexpr double kMaxStaticOverlap = 0.01;
+
+/// Builds the set-up of a scene; throws InputError (e.g. stiffness reduced too far for the gravity:
+/// "dem.stiffness_scale = ...: ... use >= ...").
+BedSetup MakeBedSetup(const Scene& scene);
+
+/// The scene keys (besides the gravity) that determine a settled bed, in the order of the key text.
+/// Not in it: probe, IP and cycle keys, dem.threads/checkpoint_every/vtk_every, dem.porosity_tolerance
+/// (only flags the result), dem.settle_max_steps (only settled beds are cached).
+const std::vector<std::string>& BedInputKeys();
+
+/// 16 hex digits.
+std::string KeyHex(std::uint64_t key);
+
+/// A bed being prepared: the state, the zone of every particle id, and where the preparation is.
+/// Everything a checkpoint holds.
+struct Bed {
+  DemState state;
+  std::vector<int> zone_of_id;  ///< PRM zone (0-based, centre outwards) of particle id k
+  int phase = 0;                ///< 0 not inserted, 1 reduced friction, 2 real friction, 3 done
+  std::int64_t phase_step = 0;  ///< [steps] taken in the current phase
+  std::int64_t steps[2] = {0, 0};      ///< [steps] taken in phases 1 and 2
+  double wall_time[2] = {0.0, 0.0};    ///< [s] spent in phases 1 and 2 (over all runs incl. resumed)
+  bool settled[2] = {false, false};    ///< phase reached the criterion
+  double ke_ratio = 0;                 ///< [-] at the last check
+  std::int64_t rebuilds = 0;           ///< contact-list rebuilds
+  double max_overlap_ratio = 0;        ///< [-] largest overlap seen while settling
+};
+
+enum class BedStatus { kSettled, kNotSettled, kInterrupted, kFailed };
+const char* BedStatusWord(BedStatus s);  ///< "settled", "not_settled", "interrupted", "failed"
+
+/// Callbacks of a preparation run; each may be empty.
+struct BedControl {
+  int threads = 0;
+  std::int64_t checkpoint_every = 0;           ///< [steps] (0: never)
+  std::function<void(const Bed&)> checkpoint;  ///< also called when stopped, interrupted or failed
+  std::int64_t snapshot_every = 0;             ///< [steps] (0: never)
+  std::function<void(const Bed&)> snapshot;
+  std::function<void(const Bed&)> progress;    ///< after every check
+  std::function<bool()> stop;                  ///< polled after every check: true stops (kInterrupted)
+};
+
+struct BedRun {
+  BedStatus status = BedStatus::kSettled;
+  std::string message;  ///< why, when not settled
+};
+
+/// Inserts (when bed.phase == 0) and settles the bed through both phases, from wherever `bed` is
+/// (a fresh Bed, or one read from a checkpoint: the continuation is bit-identical to an
+/// uninterrupted run). Never throws on numerical trouble (status kFailed with the engine's message).
+BedRun PrepareBed(const BedSetup& setup, Bed& bed, DemWorkspace& ws, const BedControl& control);
+
+/// The model of a phase (1: settle friction, 2: real friction).
+DemModel PhaseModel(const BedSetup& setup, int phase);
+
+/// Measures a settled bed with the core region of docs/dem.md: two largest outer-zone diameters
+/// from the wall and the floor and below the surface.
+BedMeasurement MeasureSettledBed(const BedSetup& setup, const DemState& state);
+
+}  // namespace burrow::dem

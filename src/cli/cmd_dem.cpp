@@ -1,0 +1,364 @@
+// burrow dem SCENE [--set KEY=VALUE ...] [--out DIR] [--json FILE] [--threads N] [--resume]: the
+// scene with the DEM reference solver (dem_reference/, docs/dem.md). The run is a list of stages
+// over one context; today the only stage is "bed" (prepare or load the settled bed and report its
+// state); the probe's initial penetration and the cycle will follow it as further stages.
+//
+// Bed stage: the settled bed is looked up in the cache (CACHE/<key>.bed, key = hash of exactly the
+// inputs that determine the bed); on a miss it is inserted and settled with checkpoints every
+// dem.checkpoint_every steps in DIR/checkpoint.bed (SIGINT/SIGTERM: checkpoint, then stop; continue
+// with --resume), VTK snapshots in DIR/vtk/, then stored in the cache. Outputs in DIR: bed_report.json,
+// stress_profile.csv, sigma_v.gp/.png/.svg, vtk/bed_final.vtk, scene.toml.
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "cli/plot.h"
+#include "common/error.h"
+#include "common/output.h"
+#include "common/scene.h"
+#include "common/text.h"
+#include "dem_reference/bed_io.h"
+#include "dem_reference/bed_prepare.h"
+
+namespace burrow::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace burrow::dem;
+
+volatile std::sig_atomic_t g_dem_stop = 0;
+
+struct DemArgs {
+  std::string scene, out = "out/dem", json, cache_dir;
+  std::vector<std::string> sets, params;
+  int threads = -1;
+  bool resume = false, no_cache = false, no_plots = false;
+};
+
+// everything the stages share
+struct DemContext {
+  const DemArgs& args;
+  LoadedScene loaded;
+  BedSetup setup;
+  int threads = 0;
+  std::string cache_file;  // "" when the cache is off
+  bool quiet = false;      // stdout carries the JSON
+  Bed bed;
+  std::string bed_source;  // "settled", "resumed", "cache"
+  BedMeasurement meas;
+  nlohmann::json summary;
+  std::string status = "ok";
+  std::string report;  // the stdout table
+  double wall_time = 0.0;
+};
+
+std::string CacheDir(const DemArgs& a) {
+  if (!a.cache_dir.empty()) return a.cache_dir;
+  if (const char* e = std::getenv("BURROW_CACHE_DIR"); e && *e) return e;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/burrow/beds";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/burrow/beds";
+  return a.out + "/.cache";
+}
+
+std::string Fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string ResumeHint(const DemArgs& a) {
+  std::string cmd = "burrow dem " + a.scene;
+  for (const auto& p : a.params) cmd += " --params " + p;
+  for (const auto& s : a.sets) cmd += " --set " + s;
+  return cmd + " --out " + a.out + " --resume";
+}
+
+// ---- stage: bed -------------------------------------------------------------------------------
+
+// prepares (or loads) the bed; false when the run cannot continue
+bool BedStage(DemContext& c) {
+  const DemArgs& a = c.args;
+  const std::string ckpt = a.out + "/checkpoint.bed";
+  auto t0 = std::chrono::steady_clock::now();
+  std::string why;
+  bool have = false;
+  if (a.resume) {
+    if (!LoadBedFile(ckpt, BedFileKind::kCheckpoint, c.setup, &c.bed, &why))
+      throw InputError("dem --resume: cannot continue from " + ckpt + ": " + why);
+    std::fprintf(stderr, "dem: resuming from %s (phase %d, %lld steps done)\n", ckpt.c_str(), c.bed.phase,
+                 static_cast<long long>(c.bed.steps[0] + c.bed.steps[1]));
+    c.bed_source = "resumed";
+  } else if (!c.cache_file.empty()) {
+    if (LoadBedFile(c.cache_file, BedFileKind::kSettledBed, c.setup, &c.bed, &why)) {
+      have = true;
+      c.bed_source = "cache";
+      std::fprintf(stderr, "dem: bed loaded from the cache %s: settling skipped\n", c.cache_file.c_str());
+    } else if (fs::exists(c.cache_file)) {
+      std::fprintf(stderr, "dem: cache file %s ignored (%s); settling the bed again\n", c.cache_file.c_str(),
+                   why.c_str());
+    }
+  }
+  EnsureDirectory(a.out);
+  EnsureDirectory(a.out + "/vtk");
+  const std::string title = "burrow dem bed, " + a.scene + ", g = " + FormatValue(c.loaded.scene.gravity.g) + " m/s2";
+  if (!have) {
+    if (c.bed_source.empty()) c.bed_source = "settled";
+    std::fprintf(stderr, "dem: settling %d particles in %zu PRM zones (dt %.3g s, speed cap %.3g m/s, %d threads)\n",
+                 c.setup.total_particles(), c.setup.zones.size(), PhaseModel(c.setup, 1).dt, c.setup.speed_cap,
+                 c.threads);
+    DemWorkspace ws;
+    BedControl ctl;
+    ctl.threads = c.threads;
+    ctl.checkpoint_every = c.loaded.scene.dem.checkpoint_every;
+    ctl.checkpoint = [&](const Bed& b) { SaveBedFile(ckpt, b, BedFileKind::kCheckpoint, c.setup); };
+    ctl.snapshot_every = c.loaded.scene.dem.vtk_every;
+    ctl.snapshot = [&](const Bed& b) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/vtk/bed_%09lld.vtk", static_cast<long long>(b.steps[0] + b.steps[1]));
+      WriteFileAtomic(a.out + name, BedToVtk(b, title));
+    };
+    double last = -10.0;
+    auto start = std::chrono::steady_clock::now();
+    ctl.progress = [&](const Bed& b) {
+      double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (t - last < 2.0) return;
+      last = t;
+      std::fprintf(stderr, "dem: bed phase %d (friction %.3g), %lld steps, KE ratio %.3g (stop < %.3g), %.0f s\n",
+                   std::min(b.phase, 2), b.phase == 1 ? c.setup.settle_friction : c.setup.friction,
+                   static_cast<long long>(b.steps[0] + b.steps[1]), b.ke_ratio, c.setup.ke_ratio_stop, t);
+    };
+    ctl.stop = [] { return g_dem_stop != 0; };
+    g_dem_stop = 0;
+    std::signal(SIGINT, [](int) { g_dem_stop = 1; });
+    std::signal(SIGTERM, [](int) { g_dem_stop = 1; });
+    BedRun run = PrepareBed(c.setup, c.bed, ws, ctl);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (run.status == BedStatus::kInterrupted) {
+      std::fprintf(stderr, "dem: interrupted (%s); checkpoint %s\ndem: continue with: %s\n", run.message.c_str(),
+                   ckpt.c_str(), ResumeHint(a).c_str());
+      std::exit(130);
+    }
+    if (run.status == BedStatus::kFailed)
+      throw NumericalError("dem bed: " + run.message + "; state at the failure in " + ckpt);
+    if (run.status == BedStatus::kNotSettled) {
+      c.status = "not_settled";
+      std::fprintf(stderr, "dem: warning: %s; reporting the unsettled bed (checkpoint %s)\n", run.message.c_str(),
+                   ckpt.c_str());
+    } else {
+      if (!c.cache_file.empty()) {
+        try {
+          EnsureDirectory(fs::path(c.cache_file).parent_path().string());
+          SaveBedFile(c.cache_file, c.bed, BedFileKind::kSettledBed, c.setup);
+          std::fprintf(stderr, "dem: settled bed stored in the cache %s\n", c.cache_file.c_str());
+        } catch (const InputError& e) {
+          std::fprintf(stderr, "dem: warning: bed not cached: %s\n", e.what());
+        }
+      }
+      std::error_code ec;
+      fs::remove(ckpt, ec);  // the settled bed supersedes it
+    }
+  }
+  WriteFileAtomic(a.out + "/vtk/bed_final.vtk", BedToVtk(c.bed, title));
+  c.meas = MeasureSettledBed(c.setup, c.bed.state);
+  c.wall_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (c.status == "ok" && std::abs(c.meas.porosity - c.setup.target_porosity) > c.setup.porosity_tolerance)
+    c.status = "porosity_off_target";
+
+  // the report
+  const BedSetup& su = c.setup;
+  const BedMeasurement& m = c.meas;
+  DemModel m2 = PhaseModel(su, 2);
+  nlohmann::json zones = nlohmann::json::array();
+  for (size_t k = 0; k < su.zones.size(); ++k) {
+    const PrmZone& z = su.zones[k];
+    nlohmann::json zj = {{"r_inner", z.r_inner}, {"r_outer", z.r_outer}, {"d_min", z.d_min}, {"d_max", z.d_max},
+                         {"count", z.count}};
+    if (k < m.zone_porosity.size() && m.zone_porosity[k] >= 0.0) zj["porosity"] = m.zone_porosity[k];
+    else zj["porosity"] = nullptr;
+    zones.push_back(zj);
+  }
+  nlohmann::json profile = nlohmann::json::array();
+  for (const auto& lv : m.levels)
+    profile.push_back({{"z", lv.z}, {"depth", lv.depth}, {"sigma_v_plane", lv.sigma_v_plane},
+                       {"sigma_v_weight", lv.sigma_v_weight}, {"sigma_v", lv.sigma_v}, {"sigma_h", lv.sigma_h},
+                       {"sigma_r_wall", lv.sigma_r_wall}, {"rho_b_g_depth", lv.rho_b_g_depth}});
+  c.summary["bed"] = {
+      {"status", c.status},
+      {"source", c.bed_source},
+      {"key", KeyHex(su.key)},
+      {"cache_file", c.cache_file},
+      {"particles", c.bed.state.size()},
+      {"zones", zones},
+      {"chamber_radius", su.chamber_radius},
+      {"bed_height_nominal", su.bed_height},
+      {"dt", m2.dt},
+      {"rayleigh_time", m2.rayleigh_time},
+      {"speed_cap", su.speed_cap},
+      {"settle",
+       {{"settle_friction", su.settle_friction},
+        {"friction", su.friction},
+        {"ke_ratio_stop", su.ke_ratio_stop},
+        {"ke_ratio", c.bed.ke_ratio},
+        {"settled", {c.bed.settled[0], c.bed.settled[1]}},
+        {"steps", {c.bed.steps[0], c.bed.steps[1]}},
+        {"wall_time_s", {c.bed.wall_time[0], c.bed.wall_time[1]}},
+        {"simulated_time_s", c.bed.state.time},
+        {"rebuilds", c.bed.rebuilds}}},
+      {"porosity", m.porosity},
+      {"target_porosity", su.target_porosity},
+      {"porosity_tolerance", su.porosity_tolerance},
+      {"bulk_density", m.bulk_density},
+      {"surface_height", m.surface_height},
+      {"top_height", m.top_height},
+      {"coordination", m.coordination},
+      {"coordination_core", m.coordination_core},
+      {"rattler_fraction", m.rattler_fraction},
+      {"K0", m.K0},
+      {"K0_method", "contact stress tensor (Love-Weber) in the core, mean of sigma_h / sigma_v over slabs in [0.25 h, 0.75 h]"},
+      {"K0_wall", m.K0_wall},
+      {"sigma_v_over_rho_b_g_depth", {{"min", m.stress_ratio_min}, {"max", m.stress_ratio_max}}},
+      {"overlap", {{"mean", m.mean_overlap_ratio}, {"max", m.max_overlap_ratio},
+                   {"static_estimate", su.static_overlap_estimate}, {"max_while_settling", c.bed.max_overlap_ratio}}},
+      {"profile", profile}};
+
+  std::ostringstream r;
+  const auto& sc = c.loaded.scene;
+  r << "burrow dem: bed of " << a.scene << " at N = " << FormatValue(sc.gravity.N) << " (g = "
+    << Fmt("%.4g", sc.gravity.g) << " m/s2): " << c.status << "\n";
+  if (c.bed_source == "cache") r << "  source             cache " << c.cache_file << " (settling skipped)\n";
+  else
+    r << "  source             " << c.bed_source << ": phase 1 (friction " << FormatValue(su.settle_friction) << ") "
+      << c.bed.steps[0] << " steps, " << Fmt("%.1f", c.bed.wall_time[0]) << " s; phase 2 (friction "
+      << FormatValue(su.friction) << ") " << c.bed.steps[1] << " steps, " << Fmt("%.1f", c.bed.wall_time[1])
+      << " s; simulated " << Fmt("%.3g", c.bed.state.time) << " s\n";
+  r << "  particles          " << c.bed.state.size() << " in " << su.zones.size() << " PRM zones:";
+  for (const auto& z : su.zones)
+    r << " " << z.count << " x " << Fmt("%.3g", z.d_min * 1e3) << "-" << Fmt("%.3g", z.d_max * 1e3) << " mm";
+  r << "\n  chamber            R_c " << Fmt("%.4g", su.chamber_radius) << " m, nominal bed height "
+    << Fmt("%.4g", su.bed_height) << " m\n";
+  r << "  time step          " << Fmt("%.3g", m2.dt) << " s (" << FormatValue(sc.dem.time_step_safety)
+    << " x Rayleigh time " << Fmt("%.3g", m2.rayleigh_time) << " s)\n";
+  r << "  porosity (core)    " << Fmt("%.4f", m.porosity) << " (target " << FormatValue(su.target_porosity)
+    << " +- " << FormatValue(su.porosity_tolerance) << "); by zone";
+  for (double n : m.zone_porosity) r << " " << (n >= 0 ? Fmt("%.4f", n) : std::string("-"));
+  r << "\n  bulk density       " << Fmt("%.1f", m.bulk_density) << " kg/m3, surface " << Fmt("%.4g", m.surface_height)
+    << " m (highest grain top " << Fmt("%.4g", m.top_height) << " m)\n";
+  r << "  coordination       " << Fmt("%.3f", m.coordination) << " (core " << Fmt("%.3f", m.coordination_core)
+    << ", rattlers " << Fmt("%.1f", 100 * m.rattler_fraction) << "%)\n";
+  r << "  K0                 " << Fmt("%.3f", m.K0) << " (contact stress tensor, core, 0.25-0.75 h); wall/plane "
+    << Fmt("%.3f", m.K0_wall) << "\n";
+  r << "  sigma_v/rho_b g z  " << Fmt("%.3f", m.stress_ratio_min) << " - " << Fmt("%.3f", m.stress_ratio_max)
+    << " (0.25-0.75 h)\n";
+  r << "  overlap            mean " << Fmt("%.3g", 100 * m.mean_overlap_ratio) << "%, max "
+    << Fmt("%.3g", 100 * m.max_overlap_ratio) << "% of the radius (estimate " << Fmt("%.3g", 100 * su.static_overlap_estimate)
+    << "%)\n\n";
+  r << "  z [m]    depth [m] sigma_v,plane sigma_v,tensor sigma_h,tensor sigma_r,wall rho_b g z  [Pa]\n";
+  for (const auto& lv : m.levels)
+    r << "  " << Fmt("%-8.4f", lv.z) << " " << Fmt("%-9.4f", lv.depth) << " " << Fmt("%13.4g", lv.sigma_v_plane) << " "
+      << Fmt("%14.4g", lv.sigma_v) << " " << Fmt("%14.4g", lv.sigma_h) << " " << Fmt("%12.4g", lv.sigma_r_wall) << " "
+      << Fmt("%11.4g", lv.rho_b_g_depth) << "\n";
+  c.report += r.str();
+
+  // files of this stage
+  std::ostringstream csv;
+  csv << "z_m,depth_m,sigma_v_plane_Pa,sigma_v_weight_Pa,sigma_v_tensor_Pa,sigma_h_tensor_Pa,sigma_r_wall_Pa,"
+         "rho_b_g_depth_Pa\n";
+  for (const auto& lv : m.levels)
+    csv << FormatValue(lv.z) << ',' << FormatValue(lv.depth) << ',' << FormatValue(lv.sigma_v_plane) << ','
+        << FormatValue(lv.sigma_v_weight) << ',' << FormatValue(lv.sigma_v) << ',' << FormatValue(lv.sigma_h) << ','
+        << FormatValue(lv.sigma_r_wall) << ',' << FormatValue(lv.rho_b_g_depth) << '\n';
+  WriteFileAtomic(a.out + "/stress_profile.csv", csv.str());
+  if (!a.no_plots) {
+    std::string why_plot;
+    bool ok = Plot(a.out, {"sigma_v", "Vertical stress in the settled bed, N = " + FormatValue(sc.gravity.N),
+                           "stress [Pa]", "depth [m]",
+                           {{"sigma_v (contacts crossing z)", "stress_profile.csv", "3:2", "linespoints pt 7"},
+                            {"sigma_v (stress tensor, core)", "stress_profile.csv", "5:2", "linespoints pt 5"},
+                            {"sigma_h (stress tensor, core)", "stress_profile.csv", "6:2", "linespoints pt 4"},
+                            {"rho_b g z", "stress_profile.csv", "8:2", "lines dt 2"}},
+                           false, false, "set yrange [*:*] reverse"},
+                   &why_plot);
+    if (!ok) std::fprintf(stderr, "burrow: warning: figures skipped: %s\n", why_plot.c_str());
+  }
+  return true;
+}
+
+struct Stage {
+  const char* name;
+  std::function<bool(DemContext&)> run;
+};
+
+// the stages in order; the probe (IP) and the cycle follow the bed in later issues
+const std::vector<Stage>& Stages() {
+  static const std::vector<Stage> stages = {{"bed", BedStage}};
+  return stages;
+}
+
+}  // namespace
+
+void AddDemCommand(CLI::App& app) {
+  auto a = std::make_shared<DemArgs>();
+  auto* cmd = app.add_subcommand("dem", "The scene with the DEM reference solver (today: bed preparation and report)");
+  cmd->footer(
+      "Examples:\n"
+      "  burrow dem scenes/dem_bed.toml --out out/dem_bed\n"
+      "  burrow dem scenes/dem_bed.toml --set gravity.N=1/6 --out out/dem_moon --json -\n"
+      "  (Ctrl-C writes a checkpoint; continue with the same command and --resume)\n"
+      "The settled bed is cached (default $XDG_CACHE_HOME/burrow/beds or ~/.cache/burrow/beds; --cache-dir,\n"
+      "BURROW_CACHE_DIR) under a key of exactly the inputs that determine it (docs/dem.md).");
+  cmd->add_option("SCENE", a->scene, "scene file (TOML)")->required();
+  cmd->add_option("--params", a->params, "parameter file(s) applied after the scene, before --set");
+  cmd->add_option("--set", a->sets, "override a scene key: KEY=VALUE (repeatable)");
+  cmd->add_option("--out", a->out, "output folder (default out/dem)");
+  cmd->add_option("--json", a->json, "summary JSON file ('-' for stdout)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default dem.threads; 0 = all)")->check(CLI::Range(0, 1024));
+  cmd->add_flag("--resume", a->resume, "continue from DIR/checkpoint.bed");
+  cmd->add_option("--cache-dir", a->cache_dir, "settled-bed cache folder");
+  cmd->add_flag("--no-cache", a->no_cache, "neither read nor write the bed cache");
+  cmd->add_flag("--no-plots", a->no_plots, "do not render figures");
+  cmd->callback([a]() {
+    // everything that can be wrong with the input is checked before anything is written
+    DemContext c{*a, LoadSceneWithParams(a->scene, a->params, a->sets), {}};
+    c.setup = MakeBedSetup(c.loaded.scene);
+    c.threads = a->threads >= 0 ? a->threads : c.loaded.scene.dem.threads;
+    c.quiet = a->json == "-";
+    if (!a->no_cache) c.cache_file = CacheDir(*a) + "/" + KeyHex(c.setup.key) + ".bed";
+    if (!a->resume && fs::exists(a->out + "/checkpoint.bed"))
+      throw InputError("dem: " + a->out + "/checkpoint.bed exists (an interrupted run): continue it with --resume, "
+                       "or remove it, or use another --out");
+    if (a->resume && !fs::exists(a->out + "/checkpoint.bed"))
+      throw InputError("dem --resume: no checkpoint " + a->out + "/checkpoint.bed to continue");
+
+    const Scene& s = c.loaded.scene;
+    c.summary = {{"engine", "dem"},
+                 {"gravity", {{"g", s.gravity.g}, {"N", s.gravity.N}}},
+                 {"status", "ok"},
+                 {"stages", nlohmann::json::array()}};
+    nlohmann::json done = nlohmann::json::array();
+    for (const auto& st : Stages()) {
+      bool go_on = st.run(c);
+      done.push_back(st.name);
+      if (!go_on) break;
+    }
+    c.summary["status"] = c.status;
+    c.summary["solver"] = {{"wall_time_s", c.wall_time},
+                           {"threads", c.threads},
+                           {"stages_run", done},
+                           {"particles", c.bed.state.size()},
+                           {"steps", c.bed.steps[0] + c.bed.steps[1]}};
+    WriteFileAtomic(a->out + "/scene.toml", SceneToToml(c.loaded));
+    WriteFileAtomic(a->out + "/bed_report.json", c.summary.dump(2) + "\n");
+    if (!a->json.empty()) WriteJson(c.summary, a->json);
+    if (c.quiet) std::fputs(c.report.c_str(), stderr);
+    else std::fputs(c.report.c_str(), stdout);
+  });
+}
+
+}  // namespace burrow::cli
