@@ -5,6 +5,7 @@
 
 #include "calibration/quantities.h"
 #include "cli/commands.h"
+#include "common/cycle.h"
 #include "common/dataset.h"
 #include "common/error.h"
 #include "common/output.h"
@@ -29,20 +30,11 @@ void AddDatasetCommand(CLI::App& app) {
     std::vector<RunSummary> runs;
     std::vector<std::string> sources;
     for (const auto& f : a->files) {
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(ReadTextFile(f, "summary"));
-      } catch (const nlohmann::json::parse_error& e) {
-        throw InputError("summary " + f + ": not valid JSON (" + e.what() + ")");
-      }
-      if (j.contains("levels")) {
-        for (size_t i = 0; i < j["levels"].size(); ++i) {
-          runs.push_back(SummaryFromJson(j["levels"][i], "summary " + f + " levels[" + std::to_string(i) + "]"));
-          sources.push_back(f + " levels[" + std::to_string(i) + "]");
-        }
-      } else {
-        runs.push_back(SummaryFromJson(j, "summary " + f));
-        sources.push_back(f);
+      std::vector<std::string> labels;
+      std::vector<RunSummary> read = SummariesFromJsonText(ReadTextFile(f, "summary"), "summary " + f, &labels);
+      for (size_t i = 0; i < read.size(); ++i) {
+        runs.push_back(read[i]);
+        sources.push_back(labels[i].empty() ? f : f + " " + labels[i]);
       }
     }
     nlohmann::json d = calibration::DatasetFromSummaries(runs, sources);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "common/cycle.h"
 #include "common/error.h"
 #include "common/gravity.h"
 #include "common/output.h"
@@ -37,12 +38,7 @@ void AddScaleCommand(CLI::App& app) {
     if (!args->summary.empty()) {
       if (!args->quantity.empty() || value->count() || !args->from.empty())
         throw InputError("give either SUMMARY or --quantity/--value/--from, not both");
-      nlohmann::json in;
-      try {
-        in = nlohmann::json::parse(ReadTextFile(args->summary, "summary"));
-      } catch (const nlohmann::json::parse_error& e) {
-        throw InputError("summary " + args->summary + ": not valid JSON (" + e.what() + ")");
-      }
+      nlohmann::json in = SummaryJsonFromText(ReadTextFile(args->summary, "summary"), "summary " + args->summary);
       WriteJson(ScaleSummary(in, to.N), args->json);
       return;
     }

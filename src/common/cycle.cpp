@@ -1,5 +1,8 @@
 #include "common/cycle.h"
 
+#include <cmath>
+#include <limits>
+
 #include "common/error.h"
 
 namespace burrow {
@@ -61,6 +64,16 @@ double Num(const nlohmann::json& j, const char* key, const std::string& where) {
   return j[key].get<double>();
 }
 
+// a count (cycle number, cycles completed): a whole number in [lo, INT_MAX], so that the cast to
+// int is defined (1e300 or -1e19 would be undefined behaviour)
+int Count(const nlohmann::json& j, const char* key, const std::string& where, int lo) {
+  double v = Num(j, key, where);
+  if (!(v >= lo && v <= std::numeric_limits<int>::max()) || v != std::floor(v))
+    throw InputError(where + ": key " + key + " = " + FormatValue(v) + ": must be a whole number in [" +
+                     std::to_string(lo) + ", " + std::to_string(std::numeric_limits<int>::max()) + "]");
+  return static_cast<int>(v);
+}
+
 std::string Text(const nlohmann::json& j, const char* key, const std::string& where) {
   if (!j.contains(key) || !j[key].is_string()) throw InputError(where + ": key " + key + " is missing or not text");
   return j[key].get<std::string>();
@@ -94,7 +107,7 @@ RunSummary SummaryFromJson(const nlohmann::json& j, const std::string& origin) {
     std::string w = origin + " stages[" + std::to_string(i) + "]";
     StageRecord r;
     r.stage = StageFromName(Text(st, "name", w), w);
-    r.cycle = st.contains("cycle") ? static_cast<int>(Num(st, "cycle", w)) : 1;
+    r.cycle = st.contains("cycle") ? Count(st, "cycle", w, 1) : 1;
     r.end = Text(st, "end", w);
     r.t_start = Num(st, "t_start", w), r.t_end = Num(st, "t_end", w);
     r.ER_S_end = Num(st, "ER_S_end", w), r.ER_T_end = Num(st, "ER_T_end", w);
@@ -108,7 +121,7 @@ RunSummary SummaryFromJson(const nlohmann::json& j, const std::string& origin) {
     if (st.contains("Q_T_end")) r.Q_T_end = Num(st, "Q_T_end", w);
     s.stages.push_back(r);
   }
-  s.cycles_completed = j.contains("cycles_completed") ? static_cast<int>(Num(j, "cycles_completed", origin)) : 0;
+  s.cycles_completed = j.contains("cycles_completed") ? Count(j, "cycles_completed", origin, 0) : 0;
   s.advance_per_cycle = Num(j, "advance_per_cycle", origin);
   if (!j.contains("work") || !j["work"].is_object()) throw InputError(origin + ": key work is missing");
   const auto& w = j["work"];
@@ -116,6 +129,34 @@ RunSummary SummaryFromJson(const nlohmann::json& j, const std::string& origin) {
   s.work = Works{Num(w, "W_SE", ww), Num(w, "W_TP", ww), Num(w, "W_TO", ww), Num(w, "W_TAE", ww),
                  Num(w, "W_SC", ww), Num(w, "W_SR", ww), Num(w, "W_TAC", ww)};
   return s;
+}
+
+nlohmann::json SummaryJsonFromText(const std::string& text, const std::string& origin) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e400
+    throw InputError(origin + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+std::vector<RunSummary> SummariesFromJsonText(const std::string& text, const std::string& origin,
+                                              std::vector<std::string>* labels) {
+  nlohmann::json j = SummaryJsonFromText(text, origin);
+  std::vector<RunSummary> runs;
+  if (labels) labels->clear();
+  if (j.contains("levels")) {
+    const nlohmann::json& levels = j["levels"];
+    if (!levels.is_array()) throw InputError(origin + ": key levels must be an array of summaries");
+    for (size_t i = 0; i < levels.size(); ++i) {
+      std::string label = "levels[" + std::to_string(i) + "]";
+      runs.push_back(SummaryFromJson(levels[i], origin + " " + label));
+      if (labels) labels->push_back(label);
+    }
+  } else {
+    runs.push_back(SummaryFromJson(j, origin));
+    if (labels) labels->push_back("");
+  }
+  return runs;
 }
 
 }  // namespace burrow

@@ -83,4 +83,14 @@ nlohmann::json ToJson(const RunSummary& s);
 /// InputError naming `origin` and the key when a required key is missing or of the wrong type.
 RunSummary SummaryFromJson(const nlohmann::json& j, const std::string& origin);
 
+/// Parses the text of a summary file; throws InputError naming `origin` when it is not valid JSON
+/// (numbers beyond the range of a double included).
+nlohmann::json SummaryJsonFromText(const std::string& text, const std::string& origin);
+
+/// Reads a summary file's text as `burrow dataset` does: one summary, or the "levels" of a
+/// `burrow paper` summary. `labels`, when given, gets one entry per summary: "" for a single
+/// summary, "levels[i]" for a level. Throws InputError only (messages name `origin` and the key).
+std::vector<RunSummary> SummariesFromJsonText(const std::string& text, const std::string& origin,
+                                              std::vector<std::string>* labels = nullptr);
+
 }  // namespace burrow
