@@ -26,17 +26,31 @@ struct ContactOut {
   double fx, fy, fz;
 };
 
+/// The constants of one contact kind in the form the kernel uses them (from PairConstants, once).
+struct Kernel {
+  double two_E;     ///< [Pa] 2 E*: S_n = 2 E* sqrt(R* delta)
+  double damp;      ///< [-] -2 sqrt(5/6) beta: g_n = damp sqrt(S_n m*)
+  double st_sn;     ///< [-] S_t / S_n = 4 G* / E*
+  double gt_gn;     ///< [-] g_t / g_n = sqrt(S_t / S_n): saves the third square root per contact
+  double friction;  ///< [-] mu
+};
+
+Kernel MakeKernel(const PairConstants& c) {
+  const double st_sn = 4.0 * (c.G_eff / c.E_eff);
+  return Kernel{2.0 * c.E_eff, -kDampFactor * c.beta, st_sn, std::sqrt(st_sn), c.friction};
+}
+
 // Hertz-Mindlin kernel (contact.h): n points from body 1 to body 2, delta > 0 the overlap,
 // (vrx, vry, vrz) the velocity of body 1's contact point relative to body 2's. Returns the force on
 // body 1 and updates the tangential displacement s (when kTangential).
 template <bool kTangential>
-[[gnu::always_inline]] inline ContactOut HertzMindlin(const PairConstants& c, double R_eff, double m_eff, double nx, double ny, double nz,
-                               double delta, double vrx, double vry, double vrz, double dt, double* sx, double* sy,
-                               double* sz) {
+[[gnu::always_inline]] inline ContactOut HertzMindlin(const Kernel& c, double R_eff, double m_eff, double nx,
+                                                      double ny, double nz, double delta, double vrx, double vry,
+                                                      double vrz, double dt, double* sx, double* sy, double* sz) {
   double vn = vrx * nx + vry * ny + vrz * nz;  // overlap rate, > 0 approaching
   double root = std::sqrt(R_eff * delta);
-  double S_n = 2.0 * c.E_eff * root;
-  double g_n = -kDampFactor * c.beta * std::sqrt(S_n * m_eff);
+  double S_n = c.two_E * root;
+  double g_n = c.damp * std::sqrt(S_n * m_eff);
   double Fn = std::max(0.0, (2.0 / 3.0) * S_n * delta + g_n * vn);  // k_n delta + g_n delta_dot, no tension
   ContactOut out{-Fn * nx, -Fn * ny, -Fn * nz};
   if constexpr (kTangential) {
@@ -58,8 +72,8 @@ template <bool kTangential>
     s0x += vtx * dt;
     s0y += vty * dt;
     s0z += vtz * dt;
-    double S_t = 4.0 * (c.G_eff / c.E_eff) * S_n;  // 8 G* sqrt(R* delta)
-    double g_t = -kDampFactor * c.beta * std::sqrt(S_t * m_eff);
+    double S_t = c.st_sn * S_n;  // 8 G* sqrt(R* delta)
+    double g_t = c.gt_gn * g_n;  // -2 sqrt(5/6) beta sqrt(S_t m*)
     double ftx = -S_t * s0x - g_t * vtx, fty = -S_t * s0y - g_t * vty, ftz = -S_t * s0z - g_t * vtz;
     double ft2 = ftx * ftx + fty * fty + ftz * ftz;
     double limit = c.friction * Fn;
@@ -338,7 +352,7 @@ struct PairInputs {
   const double *wx, *wy, *wz;
   const double *__restrict R, *__restrict m;
   double *__restrict sx, *__restrict sy, *__restrict sz;
-  PairConstants pp;
+  Kernel pp;
   double dt;
 };
 
@@ -357,7 +371,8 @@ template <bool kRot, bool kTang>
   double inv_d = 1.0 / d;
   double nx = dx * inv_d, ny = dy * inv_d, nz = dz * inv_d;
   double delta = Rs - d;
-  max_ratio = std::max(max_ratio, delta / std::min(Ri, Rj));
+  const double r_small = std::min(Ri, Rj);
+  if (delta > max_ratio * r_small) max_ratio = delta / r_small;  // divide only for a new maximum
   ++contacts;
   double vrx = in.vx[i] - in.vx[j], vry = in.vy[i] - in.vy[j], vrz = in.vz[i] - in.vz[j];
   if constexpr (kRot) {
@@ -411,7 +426,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
   const int nb = ws.blocks;
   PairInputs in{s.x.data(),  s.y.data(),  s.z.data(),  s.vx.data(),          s.vy.data(),
                 s.vz.data(), s.wx.data(), s.wy.data(), s.wz.data(),          s.radius.data(),
-                s.mass.data(), s.contacts.sx.data(), s.contacts.sy.data(), s.contacts.sz.data(), model.grain,
+                s.mass.data(), s.contacts.sx.data(), s.contacts.sy.data(), s.contacts.sz.data(), MakeKernel(model.grain),
                 kick ? model.dt : 0.0};
   double *__restrict pfx = ws.pfx.data(), *__restrict pfy = ws.pfy.data(), *__restrict pfz = ws.pfz.data();
   double *__restrict pcx = ws.pcx.data(), *__restrict pcy = ws.pcy.data(), *__restrict pcz = ws.pcz.data();
@@ -423,7 +438,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
   const double *__restrict x = s.x.data(), *__restrict y = s.y.data(), *__restrict z = s.z.data();
   const double *__restrict R = s.radius.data(), *__restrict m = s.mass.data();
   const double gx = model.spec.gravity[0], gy = model.spec.gravity[1], gz = model.spec.gravity[2];
-  const PairConstants pw = model.wall;
+  const Kernel pw = MakeKernel(model.wall);
   const int n_planes = int(model.spec.planes.size());
   const int n_walls = model.n_walls();
   const PlaneWall* planes = model.spec.planes.data();
@@ -516,7 +531,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
             if constexpr (kWallTang) wsx[h] = wsy[h] = wsz[h] = 0.0;
             continue;
           }
-          max_ratio = std::max(max_ratio, delta / Ri);
+          if (delta > max_ratio * Ri) max_ratio = delta / Ri;
           double vrx = vx[i], vry = vy[i], vrz = vz[i];
           double li = Ri - 0.5 * delta;
           if constexpr (kRot) {
