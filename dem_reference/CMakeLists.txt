@@ -5,6 +5,7 @@ add_library(burrow_dem
   model.cpp
   particles.cpp
   bed.cpp
+  probe.cpp
   bed_prepare.cpp
   bed_io.cpp
 )

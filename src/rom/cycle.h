@@ -22,7 +22,9 @@ namespace burrow::rom {
 struct CycleOptions {
   double rtol = 1e-5;            ///< [-] CVODES relative tolerance (burrow bench: W_tot within ~2e-6)
   double atol_length = 1e-10;    ///< [m] absolute tolerance on displacements
-  double atol_velocity = 1e-8;   ///< [m/s] absolute tolerance on velocities
+  /// [m/s] absolute tolerance on velocities: 0.1 % of the 1e-3 m/s settling velocity (1e-8 costs
+  /// 25 % more steps for a 1e-5 relative change of W_tot; bench/results/rom_bench.txt)
+  double atol_velocity = 1e-6;
   long max_steps = 200000;       ///< [-] CVODES steps per stage before giving up
   double max_stage_time = 60.0;  ///< [s] simulated time per stage before giving up ("timeout")
   double record_interval = 0.0;  ///< [s] time-series sample spacing (0: no time series)

@@ -56,7 +56,10 @@ TEST(Cycle, Table2ScalingIsExactForAScaleInvariantScene) {
   // v ~ N^(1/2), lengths and ER unchanged (up to the integration tolerance)
   Scene a = DefaultScene();
   a.soil.n_G = 1.0;
-  RunSummary ra = RunCycles(a);
+  // tight tolerances: the check is of the model's invariance, not of the default tolerances
+  CycleOptions oa;
+  oa.rtol = 1e-8;
+  RunSummary ra = RunCycles(a, oa);
   ASSERT_EQ(ra.status, "ok") << ra.message;
   for (double N : {0.25, 9.0}) {
     Scene b = a;
@@ -66,7 +69,10 @@ TEST(Cycle, Table2ScalingIsExactForAScaleInvariantScene) {
                       &b.cycle.oscillation_velocity, &b.cycle.contraction_velocity, &b.cycle.retraction_velocity})
       *v *= sv;
     for (double* t : {&b.cycle.oscillation_left, &b.cycle.oscillation_right, &b.cycle.oscillation_back}) *t /= sv;
-    RunSummary rb = RunCycles(b);
+    // the velocity tolerance scales with the velocities, so that the error weights are the same
+    CycleOptions ob = oa;
+    ob.atol_velocity *= sv;
+    RunSummary rb = RunCycles(b, ob);
     ASSERT_EQ(rb.status, "ok") << rb.message;
     EXPECT_NEAR(rb.F_S_r_target / ra.F_S_r_target, N, 1e-6 * N);
     EXPECT_NEAR(rb.F_Tcyl_r_target / ra.F_Tcyl_r_target, N, 1e-6 * N);

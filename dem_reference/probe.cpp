@@ -1,0 +1,158 @@
+#include "dem_reference/probe.h"
+
+#include <algorithm>
+
+#include "common/error.h"
+
+namespace burrow::dem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+ProbePart Box(ProbePartKind kind, double R, double z_bot, double z_top) {
+  ProbePart p;
+  p.kind = kind;
+  p.n_vertices = 4;
+  p.rho = {0.0, R, R, 0.0};
+  p.z = {z_bot, z_bot, z_top, z_top};
+  return p;
+}
+
+void Bound(ProbePart& p) {
+  p.rho_max = 0.0, p.z_min = p.z[0], p.z_max = p.z[0];
+  for (int k = 0; k < p.n_vertices; ++k) {
+    p.rho_max = std::max(p.rho_max, p.rho[k]);
+    p.z_min = std::min(p.z_min, p.z[k]);
+    p.z_max = std::max(p.z_max, p.z[k]);
+  }
+}
+
+void Require(bool ok, const std::string& field, double value, const std::string& rule) {
+  if (!ok) throw InputError(field + " = " + FormatValue(value) + ": " + rule);
+}
+
+}  // namespace
+
+const char* ProbePartName(ProbePartKind k) {
+  switch (k) {
+    case ProbePartKind::Shaft: return "shaft";
+    case ProbePartKind::Neck: return "neck";
+    case ProbePartKind::Tip: return "tip";
+    case ProbePartKind::Cone: return "cone";
+  }
+  return "?";
+}
+
+void ValidateProbe(const ProbeDimensions& d, const ProbePose& p) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  Require(positive(d.shaft_radius), "probe shaft radius [m]", d.shaft_radius, "must be finite and > 0");
+  Require(positive(d.cone_radius), "probe cone radius [m]", d.cone_radius, "must be finite and > 0");
+  Require(d.cone_radius <= d.shaft_radius, "probe cone radius [m]", d.cone_radius,
+          "must not exceed the shaft radius " + FormatValue(d.shaft_radius) + " m");
+  Require(positive(d.shaft_length), "probe shaft length [m]", d.shaft_length, "must be finite and > 0");
+  Require(std::isfinite(d.neck_length) && d.neck_length >= 0.0, "probe neck length [m]", d.neck_length,
+          "must be finite and >= 0");
+  Require(positive(d.tip_length), "probe tip length [m]", d.tip_length, "must be finite and > 0");
+  Require(std::isfinite(d.cone_angle) && d.cone_angle > 0.0 && d.cone_angle < 180.0, "probe cone angle [deg]",
+          d.cone_angle, "must be in (0, 180)");
+  Require(std::isfinite(p.u_S) && p.u_S > -d.shaft_radius, "shaft anchor displacement u_S [m]", p.u_S,
+          "must be finite and > -R_S");
+  Require(std::isfinite(p.u_T) && p.u_T > -d.cone_radius, "tip anchor displacement u_T [m]", p.u_T,
+          "must be finite and > -R_c");
+  double h_cone = d.cone_radius / std::tan(0.5 * d.cone_angle * kPi / 180.0);
+  double tip_top = p.z_cone_point + h_cone + d.tip_length;
+  Require(std::isfinite(p.z_shaft_bottom) && p.z_shaft_bottom >= tip_top - 1e-12 * d.shaft_length,
+          "shaft bottom height [m]", p.z_shaft_bottom,
+          "must be at or above the tip anchor's top " + FormatValue(tip_top) + " m (the neck cannot be shorter than 0)");
+}
+
+std::vector<ProbePart> MakeProbeParts(const ProbeDimensions& d, const ProbePose& p, const ProbeRates& v) {
+  ValidateProbe(d, p);
+  const double h_cone = d.cone_radius / std::tan(0.5 * d.cone_angle * kPi / 180.0);
+  const double z_base = p.z_cone_point + h_cone, tip_top = z_base + d.tip_length;
+  const double R_S = d.shaft_radius + p.u_S, R_T = d.cone_radius + p.u_T;
+  std::vector<ProbePart> parts;
+
+  ProbePart shaft = Box(ProbePartKind::Shaft, R_S, p.z_shaft_bottom, p.z_shaft_bottom + d.shaft_length);
+  shaft.vz = v.v_shaft;
+  shaft.radial_rate = v.v_S / R_S;
+  parts.push_back(shaft);
+
+  if (p.z_shaft_bottom > tip_top) {
+    ProbePart neck = Box(ProbePartKind::Neck, d.cone_radius, tip_top, p.z_shaft_bottom);
+    neck.vz = v.v_cone;
+    parts.push_back(neck);
+  }
+
+  ProbePart tip = Box(ProbePartKind::Tip, R_T, z_base, tip_top);
+  tip.vz = v.v_cone;
+  tip.radial_rate = v.v_T / R_T;
+  parts.push_back(tip);
+
+  ProbePart cone;
+  cone.kind = ProbePartKind::Cone;
+  cone.n_vertices = 3;
+  cone.rho = {0.0, d.cone_radius, 0.0, 0.0};
+  cone.z = {p.z_cone_point, z_base, z_base, 0.0};
+  cone.vz = v.v_cone;
+  cone.vx = v.v_x;
+  cone.axis_x = p.x_cone;
+  parts.push_back(cone);
+
+  for (auto& part : parts) {
+    part.axis_x += p.axis_x, part.axis_y += p.axis_y;
+    Bound(part);
+  }
+  return parts;
+}
+
+bool SpherePartContact(const ProbePart& part, double x, double y, double z, double r, PartContact& out) {
+  const double dx = x - part.axis_x, dy = y - part.axis_y;
+  // broad phase: the bounding cylinder grown by r
+  if (z < part.z_min - r || z > part.z_max + r) return false;
+  const double rho2 = dx * dx + dy * dy, reach = part.rho_max + r;
+  if (rho2 > reach * reach) return false;
+  const double rho = std::sqrt(rho2);
+
+  // nearest point of the profile's surface edges (edges on the axis are inside the solid)
+  bool inside = true;
+  double best = INFINITY, qr = 0.0, qz = 0.0, out_r = 0.0, out_z = 0.0;  // out: outward face normal
+  const int n = part.n_vertices;
+  for (int k = 0; k < n; ++k) {
+    const double ar = part.rho[k], az = part.z[k];
+    const double br = part.rho[(k + 1) % n], bz = part.z[(k + 1) % n];
+    const double er = br - ar, ez = bz - az;
+    // counter-clockwise polygon: the point is inside when left of every edge
+    if (er * (z - az) - ez * (rho - ar) < 0.0) inside = false;
+    if (ar == 0.0 && br == 0.0) continue;
+    double len2 = er * er + ez * ez;
+    double t = len2 > 0.0 ? std::clamp(((rho - ar) * er + (z - az) * ez) / len2, 0.0, 1.0) : 0.0;
+    double pr = ar + t * er, pz = az + t * ez;
+    double d2 = (pr - rho) * (pr - rho) + (pz - z) * (pz - z);
+    if (d2 < best) {
+      double len = std::sqrt(len2);
+      best = d2, qr = pr, qz = pz, out_r = ez / len, out_z = -er / len;
+    }
+  }
+  const double dist = std::sqrt(best);
+  const double delta = inside ? r + dist : r - dist;
+  if (!(delta > 0.0)) return false;
+
+  // back to 3D: e_rho from the axis through the centre (any horizontal direction on the axis)
+  const double ex = rho > 0.0 ? dx / rho : 1.0, ey = rho > 0.0 ? dy / rho : 0.0;
+  out.cx = part.axis_x + qr * ex, out.cy = part.axis_y + qr * ey, out.cz = qz;
+  double nr = qr - rho, nz = qz - z;  // centre -> surface point in (rho, z)
+  if (inside) nr = -nr, nz = -nz;     // pushed out through the nearest face
+  if (dist > 0.0) {
+    nr /= dist, nz /= dist;
+  } else {  // centre exactly on the surface: against the nearest face's outward normal
+    nr = -out_r, nz = -out_z;
+  }
+  out.nx = nr * ex, out.ny = nr * ey, out.nz = nz;
+  out.delta = delta;
+  const double radial = part.radial_rate * qr;
+  out.vx = part.vx + radial * ex, out.vy = part.vy + radial * ey, out.vz = part.vz;
+  return true;
+}
+
+}  // namespace burrow::dem
