@@ -6,6 +6,7 @@ add_library(burrow_dem
   particles.cpp
   bed.cpp
   probe.cpp
+  stl.cpp
   bed_prepare.cpp
   bed_io.cpp
 )

@@ -1,0 +1,79 @@
+#include "dem_reference/stl.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "common/error.h"
+
+namespace burrow::dem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+using Vec = std::array<double, 3>;
+
+Vec Sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec Cross(const Vec& a, const Vec& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+void Add(std::vector<Triangle>& mesh, const Vec& a, const Vec& b, const Vec& c) {
+  Vec n = Cross(Sub(b, a), Sub(c, a));
+  double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(len > 0.0)) return;  // degenerate (a vertex on the axis repeated): no area
+  mesh.push_back(Triangle{a, b, c, {n[0] / len, n[1] / len, n[2] / len}});
+}
+
+}  // namespace
+
+std::vector<Triangle> MeshPart(const ProbePart& part, int n_segments) {
+  if (n_segments < 3)
+    throw InputError("mesh segments = " + std::to_string(n_segments) + ": at least 3 sectors around the axis");
+  std::vector<Triangle> mesh;
+  auto at = [&](double rho, double z, int s) {
+    double a = 2.0 * kPi * s / n_segments;
+    return Vec{part.axis_x + rho * std::cos(a), part.axis_y + rho * std::sin(a), z};
+  };
+  const int n = part.n_vertices;
+  for (int k = 0; k < n; ++k) {
+    double r0 = part.rho[k], z0 = part.z[k], r1 = part.rho[(k + 1) % n], z1 = part.z[(k + 1) % n];
+    if (r0 == 0.0 && r1 == 0.0) continue;  // the axis
+    // the profile is counter-clockwise in (rho, z): revolving edge (0 -> 1) with increasing angle
+    // gives outward faces for the order (p0(s), p1(s), p1(s+1)), (p0(s), p1(s+1), p0(s+1))
+    for (int s = 0; s < n_segments; ++s) {
+      Vec a = at(r0, z0, s), b = at(r1, z1, s), c = at(r1, z1, s + 1), d = at(r0, z0, s + 1);
+      if (r1 > 0.0) Add(mesh, a, c, b);
+      if (r0 > 0.0) Add(mesh, a, d, c);
+    }
+  }
+  return mesh;
+}
+
+double MeshVolume(const std::vector<Triangle>& mesh) {
+  double v = 0.0;
+  for (const auto& t : mesh) {
+    Vec c = Cross(t.b, t.c);
+    v += t.a[0] * c[0] + t.a[1] * c[1] + t.a[2] * c[2];
+  }
+  return v / 6.0;
+}
+
+std::string StlText(const std::vector<Triangle>& mesh, const std::string& name, double scale) {
+  std::string out = "solid " + name + "\n";
+  char buf[256];
+  auto vertex = [&](const Vec& p) {
+    std::snprintf(buf, sizeof buf, "      vertex %.9e %.9e %.9e\n", p[0] * scale, p[1] * scale, p[2] * scale);
+    out += buf;
+  };
+  for (const auto& t : mesh) {
+    std::snprintf(buf, sizeof buf, "  facet normal %.9e %.9e %.9e\n    outer loop\n", t.normal[0], t.normal[1],
+                  t.normal[2]);
+    out += buf;
+    vertex(t.a), vertex(t.b), vertex(t.c);
+    out += "    endloop\n  endfacet\n";
+  }
+  out += "endsolid " + name + "\n";
+  return out;
+}
+
+}  // namespace burrow::dem

@@ -1,0 +1,83 @@
+// Part meshes: closed, outward, and enclosing the inscribed polygonal solid's exact volume.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "common/error.h"
+#include "dem_reference/stl.h"
+
+namespace burrow::dem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::vector<ProbePart> StudyParts() {
+  ProbeDimensions d;
+  ProbePose p;
+  double h_cone = d.cone_radius / std::tan(0.5 * d.cone_angle * kPi / 180.0);
+  p.z_cone_point = 0.2;
+  p.z_shaft_bottom = 0.2 + h_cone + d.tip_length + d.neck_length;
+  p.u_S = 0.003, p.u_T = 0.005, p.x_cone = 0.001;
+  return MakeProbeParts(d, p, {});
+}
+
+// the exact volume of the solid whose cross-sections are inscribed regular n-gons
+double InscribedVolume(const ProbePart& part, int n) {
+  double k = 0.5 * n * std::sin(2 * kPi / n);  // polygon area / R^2
+  if (part.kind == ProbePartKind::Cone) return k * part.rho_max * part.rho_max * (part.z_max - part.z_min) / 3.0;
+  return k * part.rho_max * part.rho_max * (part.z_max - part.z_min);
+}
+
+TEST(PartMesh, ClosedOutwardAndExactVolume) {
+  for (const auto& part : StudyParts()) {
+    for (int n : {3, 16, 96}) {
+      auto mesh = MeshPart(part, n);
+      EXPECT_NEAR(MeshVolume(mesh), InscribedVolume(part, n), 1e-12 * InscribedVolume(part, 3))
+          << ProbePartName(part.kind) << " n " << n;
+      // closed and consistently oriented: every directed edge is matched by its reverse once
+      std::map<std::tuple<long, long, long, long, long, long>, int> edges;
+      auto key = [](const std::array<double, 3>& p, const std::array<double, 3>& q) {
+        auto r = [](double v) { return std::lround(v * 1e9); };
+        return std::make_tuple(r(p[0]), r(p[1]), r(p[2]), r(q[0]), r(q[1]), r(q[2]));
+      };
+      for (const auto& t : mesh) {
+        ++edges[key(t.a, t.b)], ++edges[key(t.b, t.c)], ++edges[key(t.c, t.a)];
+        EXPECT_NEAR(std::hypot(t.normal[0], t.normal[1], t.normal[2]), 1.0, 1e-12);
+      }
+      for (const auto& [e, count] : edges) {
+        EXPECT_EQ(count, 1);
+        auto rev = std::make_tuple(std::get<3>(e), std::get<4>(e), std::get<5>(e), std::get<0>(e), std::get<1>(e),
+                                   std::get<2>(e));
+        EXPECT_EQ(edges.count(rev), 1u) << ProbePartName(part.kind) << ": open edge";
+      }
+    }
+  }
+}
+
+TEST(PartMesh, VerticesLieOnTheExactSurface) {
+  for (const auto& part : StudyParts())
+    for (const auto& t : MeshPart(part, 24))
+      for (const auto& v : {t.a, t.b, t.c}) {
+        PartContact c;
+        // a tiny sphere at a vertex touches the part with overlap = its radius (distance 0)
+        ASSERT_TRUE(SpherePartContact(part, v[0], v[1], v[2], 1e-6, c));
+        EXPECT_NEAR(c.delta, 1e-6, 1e-12) << ProbePartName(part.kind);
+      }
+}
+
+TEST(PartMesh, StlTextAndBadInput) {
+  auto parts = StudyParts();
+  auto mesh = MeshPart(parts[0], 8);
+  std::string stl = StlText(mesh, "shaft", 1000.0);
+  EXPECT_EQ(stl.rfind("solid shaft\n", 0), 0u);
+  size_t facets = 0;
+  for (size_t p = stl.find("facet normal"); p != std::string::npos; p = stl.find("facet normal", p + 1)) ++facets;
+  EXPECT_EQ(facets, mesh.size());
+  EXPECT_NE(stl.find("endsolid shaft"), std::string::npos);
+  EXPECT_THROW(MeshPart(parts[0], 2), InputError);
+}
+
+}  // namespace
+}  // namespace burrow::dem
