@@ -339,33 +339,39 @@ BedMeasurement MeasureBed(const DemModel& model, const DemState& s, double Rc, c
   double h = out.top_height;
   std::vector<double> zone_void, zone_all;
   for (int pass = 0; pass < 3; ++pass) {
-    double z0 = opt.bottom_margin, z1 = h - opt.top_margin;
+    double z0 = opt.bottom_margin, z1 = std::min(h, out.top_height) - opt.top_margin;
     if (!(z1 > z0) || !(Rw > 0.0)) break;
     double sp = opt.sample_spacing > 0 ? opt.sample_spacing : 0.4 * r_min;
-    double region = M_PI * Rw * Rw * (z1 - z0);
+    double region = M_PI * Rc * Rc * (z1 - z0);
     sp = std::max(sp, std::cbrt(region / 4e6));
     std::mt19937_64 rng(opt.seed);
     std::uniform_real_distribution<double> U(0.0, 1.0);
     zone_void.assign(zones.size(), 0.0);
     zone_all.assign(zones.size(), 0.0);
-    const int nx = int(2.0 * Rw / sp) + 1, nzs = int((z1 - z0) / sp) + 1;
+    double sec_void = 0.0, sec_all = 0.0;
+    const int nx = int(2.0 * Rc / sp) + 1, nzs = int((z1 - z0) / sp) + 1;
     for (int c = 0; c < nzs; ++c)
       for (int b = 0; b < nx; ++b)
         for (int a = 0; a < nx; ++a) {
           // one jittered point per grid cell (stratified sampling, no aliasing with lattices)
-          double x = -Rw + (a + U(rng)) * sp, y = -Rw + (b + U(rng)) * sp, z = z0 + (c + U(rng)) * sp;
+          double x = -Rc + (a + U(rng)) * sp, y = -Rc + (b + U(rng)) * sp, z = z0 + (c + U(rng)) * sp;
           double rho = std::hypot(x, y);
-          if (rho > Rw || z > z1) continue;
+          if (rho > Rc || z > z1) continue;
+          bool is_void = !solid(x, y, z);
+          sec_all += 1.0;
+          if (is_void) sec_void += 1.0;
+          if (rho > Rw) continue;
           size_t k = 0;
           while (k + 1 < zones.size() && rho > zones[k].r_outer) ++k;
           zone_all[k] += 1.0;
-          if (!solid(x, y, z)) zone_void[k] += 1.0;
+          if (is_void) zone_void[k] += 1.0;
         }
     double vsum = 0.0, asum = 0.0;
     for (size_t k = 0; k < zones.size(); ++k) vsum += zone_void[k], asum += zone_all[k];
-    if (asum <= 0.0) break;
+    if (asum <= 0.0 || sec_all <= 0.0) break;
     out.porosity = vsum / asum;
-    h = V_s / ((1.0 - out.porosity) * A);
+    out.porosity_section = sec_void / sec_all;
+    h = V_s / ((1.0 - out.porosity_section) * A);
   }
   out.zone_porosity.assign(zones.size(), -1.0);
   for (size_t k = 0; k < zone_all.size(); ++k)
@@ -380,7 +386,7 @@ BedMeasurement MeasureBed(const DemModel& model, const DemState& s, double Rc, c
   for (int q = 0; q < L; ++q) {
     out.levels[q].z = (q + 0.5) * dz;
     out.levels[q].depth = h - out.levels[q].z;
-    out.levels[q].rho_b_g_depth = out.bulk_density * g * out.levels[q].depth;
+    out.levels[q].rho_b_g_depth = (1.0 - out.porosity_section) * rho_s * g * out.levels[q].depth;
   }
   const double core_z0 = opt.bottom_margin, core_z1 = h - opt.top_margin;
   auto in_core = [&](double x, double y, double z) { return std::hypot(x, y) <= Rw && z >= core_z0 && z <= core_z1; };

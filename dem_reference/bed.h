@@ -82,9 +82,12 @@ DemState InsertZones(const DemModel& model, const std::vector<PrmZone>& zones, d
 /// A settled bed's measurements (static: contact forces from the elastic Hertz and Mindlin springs,
 /// dashpots left out). SI units; stresses positive in compression.
 struct BedMeasurement {
-  double surface_height = 0;  ///< [m] h: total solid volume / ((1 - n_core) chamber area)
+  double surface_height = 0;  ///< [m] h: total solid volume / ((1 - n_section) chamber area)
   double top_height = 0;      ///< [m] highest grain top
   double porosity = 0;        ///< [-] n in the core region (see MeasureBed)
+  /// [-] n over the whole cross-section at the core's heights (incl. the looser layer at the wall):
+  /// what the weight per area follows, so h and rho_b g (h - z) use it
+  double porosity_section = 0;
   std::vector<double> zone_porosity;  ///< [-] n in the core region's part of each zone (NaN-free: -1 if empty)
   double bulk_density = 0;    ///< [kg/m3] rho_b = (1 - n) rho_s in the core region
   double coordination = 0;    ///< [-] Z: 2 x grain-grain contacts with overlap > 0 / N (all grains)
@@ -100,7 +103,7 @@ struct BedMeasurement {
     double sigma_v = 0;        ///< [Pa] sigma_zz of the contact stress tensor in the core slab
     double sigma_h = 0;        ///< [Pa] (sigma_xx + sigma_yy) / 2 of the same tensor
     double sigma_r_wall = 0;   ///< [Pa] radial stress on the chamber wall over the slab's height
-    double rho_b_g_depth = 0;  ///< [Pa] rho_b |g| (h - z): the hydrostatic reference
+    double rho_b_g_depth = 0;  ///< [Pa] (1 - n_section) rho_s |g| (h - z): the hydrostatic reference
   };
   std::vector<Level> levels;  ///< slabs of equal height from the floor to h
   double K0 = 0;       ///< [-] mean sigma_h / sigma_v (contact tensor, core) over slabs in [0.25 h, 0.75 h]

@@ -246,7 +246,7 @@ BedMeasurement MeasureSettledBed(const BedSetup& setup, const DemState& state) {
   DemModel m = PhaseModel(setup, 2);
   MeasureOptions o;
   const double d_out = setup.zones.back().d_max;
-  o.wall_margin = 2.0 * d_out;
+  o.wall_margin = d_out;  // one coarse grain: keeps the outer zone in the core region
   o.bottom_margin = 2.0 * d_out;
   o.top_margin = 2.0 * d_out;
   o.levels = 10;

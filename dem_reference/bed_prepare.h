@@ -105,8 +105,8 @@ BedRun PrepareBed(const BedSetup& setup, Bed& bed, DemWorkspace& ws, const BedCo
 /// The model of a phase (1: settle friction, 2: real friction).
 DemModel PhaseModel(const BedSetup& setup, int phase);
 
-/// Measures a settled bed with the core region of docs/dem.md: two largest outer-zone diameters
-/// from the wall and the floor and below the surface.
+/// Measures a settled bed with the core region of docs/dem.md: one largest outer-zone diameter from
+/// the wall, two from the floor and below the surface.
 BedMeasurement MeasureSettledBed(const BedSetup& setup, const DemState& state);
 
 }  // namespace burrow::dem

@@ -212,6 +212,7 @@ bool BedStage(DemContext& c) {
         {"simulated_time_s", c.bed.state.time},
         {"rebuilds", c.bed.rebuilds}}},
       {"porosity", m.porosity},
+      {"porosity_section", m.porosity_section},
       {"target_porosity", su.target_porosity},
       {"porosity_tolerance", su.porosity_tolerance},
       {"bulk_density", m.bulk_density},
@@ -248,6 +249,7 @@ bool BedStage(DemContext& c) {
   r << "  porosity (core)    " << Fmt("%.4f", m.porosity) << " (target " << FormatValue(su.target_porosity)
     << " +- " << FormatValue(su.porosity_tolerance) << "); by zone";
   for (double n : m.zone_porosity) r << " " << (n >= 0 ? Fmt("%.4f", n) : std::string("-"));
+  r << "; whole cross-section " << Fmt("%.4f", m.porosity_section);
   r << "\n  bulk density       " << Fmt("%.1f", m.bulk_density) << " kg/m3, surface " << Fmt("%.4g", m.surface_height)
     << " m (highest grain top " << Fmt("%.4g", m.top_height) << " m)\n";
   r << "  coordination       " << Fmt("%.3f", m.coordination) << " (core " << Fmt("%.3f", m.coordination_core)

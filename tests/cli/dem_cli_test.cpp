@@ -1,0 +1,104 @@
+// burrow dem: bad dem.* input gives one clear error line, exit 2 and no output folder; a tiny scene
+// writes the summary JSON; a second run loads the cached bed; a corrupt cache file is ignored and
+// the bed recomputed; --json - puts only JSON on stdout.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "burrow_process.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using burrow_test::Burrow;
+
+fs::path TempDir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("burrow_dem_cli_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+int Lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(DemCli, BadDemInputIsOneErrorLineExit2AndNoFolder) {
+  fs::path out = TempDir("bad");
+  struct Case {
+    std::string set, expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"dem.zone_radii=[0.6,0.5,1]", "dem.zone_radii = [0.6, 0.5, 1]: must be increasing"},
+           {"dem.size_ratio=0.5", "dem.size_ratio = 0.5"},
+           {"dem.stiffness_scale=1e-6", "dem.stiffness_scale = 1e-06"},
+           {"dem.rotaton=free", "did you mean \"dem.rotation\""},
+           {"dem.settle_friction=0.5", "must be <= soil.friction"}}) {
+    auto r = Burrow("dem scenes/dem_bed.toml --set " + c.set + " --out " + out.string() + " --no-cache");
+    EXPECT_EQ(r.status, 2) << c.set << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_FALSE(fs::exists(out)) << c.set;
+  }
+  auto r = Burrow("dem scenes/dem_bed.toml --out " + out.string() + " --resume --no-cache");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no checkpoint"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(DemCli, TinySceneWritesJsonAndUsesTheCache) {
+  fs::path dir = TempDir("tiny");
+  fs::create_directories(dir);
+  const fs::path scene = dir / "tiny.toml", cache = dir / "cache", out = dir / "out";
+  std::ofstream(scene) << "[dem]\nzone_radii = [0.5, 1.0]\nzone_scales = [20, 30]\nchamber_scale = 0.05\n"
+                          "stiffness_scale = 1e-3\nsize_ratio = 1.2\ninsertion_fraction = 0.3\n";
+  const std::string base = "dem " + scene.string() + " --cache-dir " + cache.string() + " --threads 1 --no-plots";
+  auto r = Burrow(base + " --out " + out.string() + " --json " + (dir / "s.json").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir / "s.json"));
+  EXPECT_EQ(j["engine"], "dem");
+  EXPECT_DOUBLE_EQ(j["gravity"]["g"].get<double>(), 9.81);
+  EXPECT_EQ(j["bed"]["source"], "settled");
+  double n = j["bed"]["porosity"];
+  EXPECT_GT(n, 0.3);
+  EXPECT_LT(n, 0.5);
+  EXPECT_GT(j["bed"]["coordination"].get<double>(), 3.0);
+  EXPECT_GT(j["bed"]["K0"].get<double>(), 0.2);
+  EXPECT_EQ(j["bed"]["profile"].size(), 10u);
+  for (const char* f : {"bed_report.json", "stress_profile.csv", "scene.toml", "vtk/bed_final.vtk"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_FALSE(fs::exists(out / "checkpoint.bed"));  // removed once the bed is settled
+  const std::string key = j["bed"]["key"];
+  EXPECT_TRUE(fs::exists(cache / (key + ".bed")));
+  EXPECT_NE(r.out.find("porosity (core)"), std::string::npos);
+
+  // second run: loaded from the cache, same bed; --json - is JSON only on stdout
+  auto r2 = Burrow(base + " --out " + (dir / "out2").string() + " --json -");
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  EXPECT_NE(r2.err.find("loaded from the cache"), std::string::npos) << r2.err;
+  auto j2 = nlohmann::json::parse(r2.out);
+  EXPECT_EQ(j2["bed"]["source"], "cache");
+  EXPECT_EQ(j2["bed"]["porosity"], j["bed"]["porosity"]);
+  EXPECT_EQ(j2["bed"]["K0"], j["bed"]["K0"]);
+
+  // a probe-stage velocity does not change the bed's key; gravity does
+  auto r3 = Burrow(base + " --set cycle.peak_velocity=0.05 --out " + (dir / "out3").string() + " --json -");
+  ASSERT_EQ(r3.status, 0) << r3.err;
+  EXPECT_EQ(nlohmann::json::parse(r3.out)["bed"]["source"], "cache");
+
+  // corrupt cache file: ignored with a message, recomputed, rewritten
+  {
+    std::fstream f(cache / (key + ".bed"), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x5a');
+  }
+  auto r4 = Burrow(base + " --out " + (dir / "out4").string() + " --json -");
+  ASSERT_EQ(r4.status, 0) << r4.err;
+  EXPECT_NE(r4.err.find("ignored (checksum mismatch"), std::string::npos) << r4.err;
+  auto j4 = nlohmann::json::parse(r4.out);
+  EXPECT_EQ(j4["bed"]["source"], "settled");
+  EXPECT_EQ(j4["bed"]["porosity"], j["bed"]["porosity"]);  // deterministic: the same bed again
+  fs::remove_all(dir);
+}
+
+}  // namespace
