@@ -7,6 +7,7 @@ add_library(burrow_dem
   bed.cpp
   probe.cpp
   stl.cpp
+  probe_run.cpp
   bed_prepare.cpp
   bed_io.cpp
 )

@@ -439,6 +439,21 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
   const double *__restrict R = s.radius.data(), *__restrict m = s.mass.data();
   const double gx = model.spec.gravity[0], gy = model.spec.gravity[1], gz = model.spec.gravity[2];
   const Kernel pw = MakeKernel(model.wall);
+  // the probe's parts (none without a driver): contacts after the walls, loads per (part, particle)
+  const Kernel pp = MakeKernel(model.probe);
+  const ProbePart* parts = ws.probe_parts;
+  const int n_parts = ws.n_probe_parts;
+  const bool probe_hist = model.probe_tangential;
+  double *psx = s.contacts.psx.data(), *psy = s.contacts.psy.data(), *psz = s.contacts.psz.data();
+  double* pbuf = ws.part_buf.data();
+  unsigned char* phit = ws.part_hit.data();
+  double bz_min = INFINITY, bz_max = -INFINITY, b_rho = 0.0;  // the probe's bounding cylinder
+  for (int p = 0; p < n_parts; ++p) {
+    bz_min = std::min(bz_min, parts[p].z_min), bz_max = std::max(bz_max, parts[p].z_max);
+    b_rho = std::max(b_rho, parts[p].rho_max + std::hypot(parts[p].axis_x - parts[0].axis_x,
+                                                           parts[p].axis_y - parts[0].axis_y));
+  }
+  const double bx = n_parts ? parts[0].axis_x : 0.0, by = n_parts ? parts[0].axis_y : 0.0;
   const int n_planes = int(model.spec.planes.size());
   const int n_walls = model.n_walls();
   const PlaneWall* planes = model.spec.planes.data();
@@ -549,6 +564,52 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
             Tz += li * (nx * f.fy - ny * f.fx);
           }
         }
+        // probe parts: a moving rigid wall each (R* = R, m* = m), history per (part, particle)
+        if (n_parts > 0) {
+          unsigned char was = phit[i], hit = 0;
+          double dxb = x[i] - bx, dyb = y[i] - by, reach = b_rho + Ri;
+          if (z[i] > bz_min - Ri && z[i] < bz_max + Ri && dxb * dxb + dyb * dyb < reach * reach) {
+            for (int p = 0; p < n_parts; ++p) {
+              PartContact pc;
+              if (!SpherePartContact(parts[p], x[i], y[i], z[i], Ri, pc)) continue;
+              hit |= (unsigned char)(1u << p);
+              const double delta = pc.delta, nx = pc.nx, ny = pc.ny, nz = pc.nz;
+              max_ratio = std::max(max_ratio, delta / Ri);
+              double vrx = vx[i] - pc.vx, vry = vy[i] - pc.vy, vrz = vz[i] - pc.vz;
+              double li = Ri - 0.5 * delta;
+              if constexpr (kRot) {
+                vrx += li * (wy[i] * nz - wz[i] * ny);
+                vry += li * (wz[i] * nx - wx[i] * nz);
+                vrz += li * (wx[i] * ny - wy[i] * nx);
+              }
+              size_t h = size_t(p) * N + i;
+              // (at the set-up evaluation dt = 0: the history is read, not advanced, as for the walls)
+              ContactOut f = probe_hist ? HertzMindlin<true>(pp, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt,
+                                                             psx + h, psy + h, psz + h)
+                                        : HertzMindlin<false>(pp, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt,
+                                                              nullptr, nullptr, nullptr);
+              Fx += f.fx, Fy += f.fy, Fz += f.fz;
+              if constexpr (kRot) {
+                Tx += li * (ny * f.fz - nz * f.fy);
+                Ty += li * (nz * f.fx - nx * f.fz);
+                Tz += li * (nx * f.fy - ny * f.fx);
+              }
+              // the part's load: the reaction, its radial part along -e_rho, the power it delivers
+              double erx = pc.cx - parts[p].axis_x, ery = pc.cy - parts[p].axis_y, er = std::hypot(erx, ery);
+              double* b = pbuf + 5 * h;
+              b[0] = -f.fx, b[1] = -f.fy, b[2] = -f.fz;
+              b[3] = er > 0.0 ? (f.fx * erx + f.fy * ery) / er : 0.0;
+              b[4] = f.fx * pc.vx + f.fy * pc.vy + f.fz * pc.vz;
+            }
+          }
+          if (probe_hist && kick)
+            for (int p = 0; p < n_parts; ++p)
+              if ((was >> p & 1u) && !(hit >> p & 1u)) {
+                size_t h = size_t(p) * N + i;
+                psx[h] = psy[h] = psz[h] = 0.0;
+              }
+          phit[i] = hit;
+        }
         fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
         if constexpr (kRot) tx[i] = Tx, ty[i] = Ty, tz[i] = Tz;
         if (kick) {
@@ -626,6 +687,34 @@ bool AllFinite(const DemState& s) {
   return true;
 }
 
+// the parts' loads: each particle's contribution in ascending particle order (any thread count)
+void ReduceLoads(const DemWorkspace& ws, int N, std::vector<PartLoad>& loads) {
+  loads.assign(size_t(ws.n_probe_parts), PartLoad{});
+  if (ws.n_probe_parts == 0) return;
+  const unsigned char* hit = ws.part_hit.data();
+  for (int i = 0; i < N; ++i) {
+    if (!hit[i]) continue;
+    for (int p = 0; p < ws.n_probe_parts; ++p) {
+      if (!(hit[i] >> p & 1u)) continue;
+      const double* b = ws.part_buf.data() + 5 * (size_t(p) * N + i);
+      PartLoad& l = loads[p];
+      l.fx += b[0], l.fy += b[1], l.fz += b[2], l.f_radial += b[3], l.power += b[4];
+      ++l.contacts;
+    }
+  }
+}
+
+// the driver's parts at time t into the workspace
+void SetParts(ProbeDriver* driver, double t, DemWorkspace& ws) {
+  if (!driver) {
+    ws.probe_parts = nullptr, ws.n_probe_parts = 0;
+    return;
+  }
+  const std::vector<ProbePart>& parts = driver->PartsAt(t);
+  BURROW_ASSERT(parts.size() <= size_t(kMaxProbeParts), "ProbeDriver: at most kMaxProbeParts parts");
+  ws.probe_parts = parts.data(), ws.n_probe_parts = int(parts.size());
+}
+
 }  // namespace
 
 std::string DemSummary::BriefReport() const {
@@ -658,6 +747,18 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
       fail(DemStatus::kNonFinite, "non-finite position of particle " + std::to_string(i) + " at the start");
       return sum;
     }
+  std::vector<PartLoad> loads;
+  if (opt.probe) {
+    auto fit = [&](auto& v, size_t n) {
+      if (v.size() != n) v.assign(n, 0);
+    };
+    if (model.probe_tangential)
+      for (auto* v : {&s.contacts.psx, &s.contacts.psy, &s.contacts.psz}) fit(*v, size_t(kMaxProbeParts) * N);
+    fit(ws.part_buf, size_t(5 * kMaxProbeParts) * N);
+    fit(ws.part_hit, size_t(N));
+    loads.reserve(kMaxProbeParts);
+  }
+  SetParts(opt.probe, s.time, ws);
   if (!s.contacts.valid || s.contacts.offset.size() != size_t(N) + 1 || ws.pdelta.size() != s.contacts.j.size() ||
       ws.cross_start.size() != size_t(N)) {
     Rebuild(model, s, ws, nt);  // (also when the workspace does not mirror the state's list)
@@ -670,6 +771,10 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
     sum.max_overlap_ratio = fs.max_ratio;
     sum.contacts = fs.contacts;
     s.forces_valid = true;
+    if (opt.probe) {
+      ReduceLoads(ws, N, loads);
+      if (!opt.probe->Loads(s.time, 0.0, loads)) fail(DemStatus::kStoppedByObserver, "stopped by the probe driver");
+    }
   }
   for (std::int64_t n = 0; n < opt.n_steps && sum.status == DemStatus::kOk; ++n) {
     DriftStats ds = KickDrift(model, s, nt);
@@ -681,6 +786,7 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
       Rebuild(model, s, ws, nt);
       ++sum.rebuilds;
     }
+    if (opt.probe) SetParts(opt.probe, s.time + model.dt, ws);
     ForceStats fs = forces(model, s, ws, nt, true);
     s.time += model.dt;
     ++s.step;
@@ -692,6 +798,13 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
                                              FormatValue(model.spec.max_overlap_ratio) + " at t = " +
                                              FormatValue(s.time) + " s (time step too large or particles too soft?)");
       break;
+    }
+    if (opt.probe) {
+      ReduceLoads(ws, N, loads);
+      if (!opt.probe->Loads(s.time, model.dt, loads)) {
+        fail(DemStatus::kStoppedByObserver, "stopped by the probe driver at step " + std::to_string(s.step));
+        break;
+      }
     }
     if (opt.observer && s.step % opt.observe_every == 0 && !opt.observer(s)) {
       fail(DemStatus::kStoppedByObserver, "stopped by observer at step " + std::to_string(s.step));
@@ -733,6 +846,8 @@ void SortParticles(const DemModel& model, DemState& s, DemWorkspace& ws, int thr
   for (auto* v : {&c.x_ref, &c.y_ref, &c.z_ref}) permute(*v, 1);
   const size_t nw = size_t(model.n_walls());
   for (auto* v : {&c.wsx, &c.wsy, &c.wsz}) permute(*v, nw);
+  for (auto* v : {&c.psx, &c.psy, &c.psz}) permute(*v, size_t(kMaxProbeParts));
+  permute(ws.part_hit, 1);
   // remap the contact list: pair (i, j) becomes (min, max) of the new indices; the history is the
   // displacement of the first particle relative to the second, so it changes sign when they swap
   const bool tang = model.tangential;

@@ -22,6 +22,7 @@
 
 #include "dem_reference/model.h"
 #include "dem_reference/particles.h"
+#include "dem_reference/probe.h"
 
 namespace burrow::dem {
 
@@ -37,11 +38,39 @@ struct DemWorkspace {
   std::vector<double> pcx, pcy, pcz;            ///< [N] n x F_i per cross entry (rotation only)
   std::vector<double> pdelta;                   ///< [m] overlap per cross entry; < 0: not touching
   int blocks = 0;                               ///< thread blocks the cross structure was built for
+  const ProbePart* probe_parts = nullptr;       ///< the probe's parts at the current step (driver's)
+  int n_probe_parts = 0;                        ///< <= kMaxProbeParts
+  /// per (part, particle) p * N + i, 5 values: force on the part [N] x3, radial force [N], power [W]
+  std::vector<double> part_buf;
+  std::vector<unsigned char> part_hit;          ///< [N] bit p: the particle touches part p
   ContactList old;                              ///< previous list while carrying history
   std::int64_t growth = 0;                      ///< capacity growths inside the step loop
 };
 
 enum class DemStatus { kOk, kStoppedByObserver, kExcessiveOverlap, kNonFinite };
+
+/// What the grains do to one probe part in one step.
+struct PartLoad {
+  double fx = 0.0, fy = 0.0, fz = 0.0;  ///< [N] contact force of the grains on the part
+  /// [N] radial component: sum over contacts of the force on the part along -e_rho (the grains
+  /// pressing on the part towards its axis; the anchors' F_S,r and F_Tcyl,r)
+  double f_radial = 0.0;
+  double power = 0.0;  ///< [W] power the part delivers to the grains, sum of f_grain . v_surface
+  int contacts = 0;    ///< [-] grains touching the part
+};
+
+/// Moves the probe's parts inside the step loop (dem_reference/probe.h) and receives their loads:
+/// the engine calls PartsAt once per step after the drift (the parts at the step's end time) and
+/// Loads after the forces. Implementations: prescribed velocities, force control (probe_run.h).
+class ProbeDriver {
+ public:
+  virtual ~ProbeDriver() = default;
+  /// the parts at time t [s] (at most kMaxProbeParts, in fixed slots: the same part each step)
+  virtual const std::vector<ProbePart>& PartsAt(double t) = 0;
+  /// the parts' loads at time t [s] after a step of dt [s] (dt = 0 at the set-up evaluation);
+  /// return false to stop the run (status kStoppedByObserver)
+  virtual bool Loads(double t, double dt, const std::vector<PartLoad>& loads) = 0;
+};
 
 /// Options of one DemAdvance call.
 struct DemRunOptions {
@@ -52,6 +81,7 @@ struct DemRunOptions {
   /// called every observe_every steps after the step; return false to stop (status kStoppedByObserver)
   std::function<bool(const DemState&)> observer;
   std::int64_t observe_every = 1;
+  ProbeDriver* probe = nullptr;  ///< the probe's parts (none when null)
 };
 
 struct DemSummary {

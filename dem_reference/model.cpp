@@ -19,6 +19,7 @@ PairConstants FromPair(const ContactPair& c) { return PairConstants{c.E_eff, c.G
 void ValidateDemSpec(const DemSpec& s) {
   ValidateMaterial(s.grain, "dem.grain");
   ValidateMaterial(s.wall, "dem.wall");
+  ValidateMaterial(s.probe, "dem.probe");
   if (!(s.r_min > 0.0) || !std::isfinite(s.r_min)) Bad("r_min", s.r_min, " m", "must be > 0");
   if (!(s.r_max >= s.r_min) || !std::isfinite(s.r_max)) Bad("r_max", s.r_max, " m", "must be >= r_min");
   for (int k = 0; k < 3; ++k)
@@ -50,6 +51,10 @@ DemModel BuildDemModel(const DemSpec& spec) {
   // R* and m* are per pair; a unit pair gives the shared E*, G*, beta, mu
   m.grain = FromPair(MakeContactPair(spec.grain, 1.0, 1.0, spec.grain, 1.0, 1.0));
   m.wall = FromPair(MakeWallPair(spec.grain, 1.0, 1.0, spec.wall));
+  // the probe-soil friction is the probe's own (the study's mu_p), not a mixture with the grains'
+  m.probe = FromPair(MakeWallPair(spec.grain, 1.0, 1.0, spec.probe));
+  m.probe.friction = spec.probe.friction;
+  m.probe_tangential = m.probe.friction > 0.0;
   m.tangential = m.grain.friction > 0.0;
   m.wall_tangential = m.wall.friction > 0.0 && m.n_walls() > 0;
   m.rayleigh_time = RayleighTime(spec.grain, spec.r_min);

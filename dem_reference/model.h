@@ -29,6 +29,8 @@ struct DemSpec {
   Material grain = MaterialFromShearModulus(32e9, 0.19, 2650.0, 0.5, 0.275);
   /// wall material; default: steel (G = 74 GPa, nu = 0.265, 8050 kg/m3)
   Material wall = MaterialFromShearModulus(74e9, 0.265, 8050.0, 0.5, 0.35);
+  /// probe material (its friction is the probe-soil friction mu_p); default: steel, mu_p = 0.35
+  Material probe = MaterialFromShearModulus(74e9, 0.265, 8050.0, 0.5, 0.35);
   double r_min = 1e-3;  ///< [m] smallest particle radius in the scene (> 0); sets the time step
   double r_max = 1e-3;  ///< [m] largest particle radius (>= r_min); sets the cell size
   double gravity[3] = {0.0, 0.0, -9.81};  ///< [m/s2] gravitational acceleration (any value)
@@ -59,8 +61,10 @@ struct DemModel {
   DemSpec spec;          ///< the validated spec (walls normalised)
   PairConstants grain;   ///< particle-particle constants (from MakeContactPair)
   PairConstants wall;    ///< particle-wall constants (from MakeWallPair)
+  PairConstants probe;   ///< particle-probe constants (from MakeWallPair with the probe material)
   bool tangential = false;       ///< particle-particle tangential history needed (mu > 0)
   bool wall_tangential = false;  ///< particle-wall tangential history needed (mu_w > 0)
+  bool probe_tangential = false; ///< particle-probe tangential history needed (mu_p > 0)
   double rayleigh_time = 0.0;    ///< [s] Rayleigh time of the smallest particle
   double dt = 0.0;               ///< [s] time step = time_step_safety * rayleigh_time
   double skin = 0.0;             ///< [m] Verlet skin

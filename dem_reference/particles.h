@@ -10,6 +10,9 @@
 
 namespace burrow::dem {
 
+/// [-] part slots of the probe in the step loop (shaft, neck, tip anchor, cone)
+constexpr int kMaxProbeParts = 4;
+
 /// Contact list: for each particle i, its neighbours j > i within r_i + r_j + skin (CSR, sorted by
 /// j), with the Mindlin tangential displacement of the pair carried across steps and rebuilds.
 struct ContactList {
@@ -18,6 +21,9 @@ struct ContactList {
   std::vector<double> sx, sy, sz;  ///< [m] tangential displacement per entry (empty when mu = 0)
   /// [m] tangential displacement per (wall, particle), index w * N + i (empty when mu_wall = 0)
   std::vector<double> wsx, wsy, wsz;
+  /// [m] tangential displacement per (probe part slot, particle), index p * N + i, p < kMaxProbeParts
+  /// (empty without a probe or when mu_p = 0)
+  std::vector<double> psx, psy, psz;
   std::vector<double> x_ref, y_ref, z_ref;  ///< [m] positions at the last rebuild (skin check)
   bool valid = false;  ///< false: rebuild before the next force evaluation
 };

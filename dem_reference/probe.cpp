@@ -78,7 +78,7 @@ std::vector<ProbePart> MakeProbeParts(const ProbeDimensions& d, const ProbePose&
   shaft.radial_rate = v.v_S / R_S;
   parts.push_back(shaft);
 
-  if (p.z_shaft_bottom > tip_top) {
+  if (p.z_shaft_bottom > tip_top + 1e-9 * d.shaft_length) {  // (a closed probe with no neck stays without one)
     ProbePart neck = Box(ProbePartKind::Neck, d.cone_radius, tip_top, p.z_shaft_bottom);
     neck.vz = v.v_cone;
     parts.push_back(neck);

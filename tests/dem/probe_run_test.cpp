@@ -1,0 +1,218 @@
+// The probe inside the DEM step loop: a cone pushed into a settled bed (force grows with depth and
+// with gravity), an expanding tip anchor (radial force grows with expansion), and each part's
+// work equal to the integral of its force times its velocity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dem_reference/bed.h"
+#include "dem_reference/probe_run.h"
+
+namespace burrow::dem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRc = 12e-3;  // [m] chamber radius
+
+// a small probe (cone 6 mm, 60 degrees) in a column of ~1100 soft grains of ~2 mm: seconds to run
+ProbeDimensions SmallProbe() {
+  ProbeDimensions d;
+  d.cone_radius = 3e-3;
+  d.shaft_radius = 3.2e-3;
+  d.tip_length = 5e-3;
+  d.neck_length = 0.0;
+  d.shaft_length = 20e-3;
+  return d;
+}
+
+DemModel Model(double g) {
+  DemSpec s;
+  s.grain = MaterialFromShearModulus(10e6, 0.19, 2650.0, 0.3, 0.4);
+  s.wall = MaterialFromShearModulus(10e6, 0.19, 2650.0, 0.3, 0.3);
+  s.probe = MaterialFromShearModulus(10e6, 0.19, 2650.0, 0.3, 0.3);
+  s.r_min = 0.8e-3;
+  s.r_max = 1.2e-3;
+  s.gravity[2] = -g;
+  s.rotation_free = false;
+  s.planes.push_back(PlaneWall{{0, 0, 0}, {0, 0, 1}});
+  s.cylinders.push_back(CylinderWall{0.0, 0.0, kRc});
+  return BuildDemModel(s);
+}
+
+struct Bed {
+  DemState state;
+  double surface = 0.0;  // [m] height of the bed's top (highest grain top)
+};
+
+// settled once at 1 g; other gravities are reached by raising g on the settled bed and letting it
+// come to rest again (as a centrifuge spins up a prepared model)
+const Bed& SettledBed() {
+  static Bed bed = [] {
+    DemModel m = Model(9.81);
+    BedSpec b;
+    b.n_particles = 1100;
+    b.chamber_radius = kRc;
+    b.seed = 3;
+    b.ke_ratio_stop = 1e-5;
+    Bed out;
+    out.state = InsertColumn(m, b);
+    DemWorkspace ws;
+    BedSummary sum = SettleColumn(m, b, out.state, ws, 1);
+    EXPECT_TRUE(sum.settled) << sum.run.BriefReport();
+    std::printf("bed: %d grains, %s\n", out.state.size(), sum.run.BriefReport().c_str());
+    for (int i = 0; i < out.state.size(); ++i) out.surface = std::max(out.surface, out.state.z[i] + out.state.radius[i]);
+    return out;
+  }();
+  return bed;
+}
+
+DemState AtGravity(double g, DemModel& m) {
+  m = Model(g);
+  DemState s = SettledBed().state;
+  if (g != 9.81) {
+    DemWorkspace ws;
+    DemRunOptions o;
+    o.n_steps = 4000;
+    o.threads = 1;  // small scene: one thread (a busy machine makes OpenMP barriers costly)
+    s.forces_valid = false;
+    DemSummary r = DemAdvance(m, s, ws, o);
+    EXPECT_EQ(r.status, DemStatus::kOk) << r.BriefReport();
+  }
+  return s;
+}
+
+ProbePose PoseAbove(const ProbeDimensions& d, double z_cone) {
+  ProbePose p;
+  p.z_cone_point = z_cone;
+  p.z_shaft_bottom = z_cone + d.cone_radius / std::tan(kPi / 6) + d.tip_length;
+  return p;
+}
+
+// pushes the probe down at 0.2 m/s x N^(1/2) (Table 2: velocities scale so, and with them the
+// inertial forces) from just above the surface by `depth`; returns the cone's vertical force (on the
+// cone, upwards positive) averaged over the last mm of each depth bin
+std::vector<double> PushCone(double g, double depth, int bins, double* work_error = nullptr) {
+  DemModel m;
+  DemState s = AtGravity(g, m);
+  ProbeDimensions d = SmallProbe();
+  double z0 = SettledBed().surface + 0.5e-3;
+  const double speed = 0.2 * std::sqrt(g / 9.81);
+  ProbeRates v;
+  v.v_cone = v.v_shaft = -speed;
+  KinematicProbe probe(d, PoseAbove(d, z0), v, s.time);
+  probe.StopAtConeHeight(z0 - depth);
+  probe.RecordEvery(1);
+  DemWorkspace ws;
+  DemRunOptions o;
+  o.n_steps = std::int64_t(1.2 * depth / speed / m.dt);
+  o.threads = 1;  // small scene: one thread (a busy machine makes OpenMP barriers costly)
+  o.probe = &probe;
+  DemSummary r = DemAdvance(m, s, ws, o);
+  EXPECT_EQ(r.status, DemStatus::kStoppedByObserver) << r.BriefReport();  // stopped at the depth
+  std::vector<double> F(bins, 0.0);
+  std::vector<int> n(bins, 0);
+  double check_W = 0.0;  // the same work from force x velocity
+  const auto& samples = probe.samples();
+  for (size_t k = 1; k < samples.size(); ++k) {
+    double pen = z0 - samples[k].pose.z_cone_point;
+    int b = int(pen / depth * bins);
+    double F_cone = samples[k].loads.back().fz;  // the cone is the last part
+    if (b >= 0 && b < bins && pen > (b + 1) * depth / bins - 1e-3) F[b] += F_cone, ++n[b];
+    for (const auto& l : samples[k].loads) check_W += -(l.fz * -speed) * (samples[k].t - samples[k - 1].t);
+  }
+  double W = 0.0;
+  for (double w : probe.work()) W += w;
+  // the first sample's step is the first step after the set-up (dt = model.dt): counted in W, not in check_W
+  if (work_error) *work_error = std::abs(W - check_W) / std::max(1e-30, std::abs(W));
+  for (int b = 0; b < bins; ++b) F[b] = n[b] ? F[b] / n[b] : 0.0;
+  return F;
+}
+
+TEST(ProbeRun, ConeForceGrowsWithDepthAndGravity) {
+  const double depth = 6e-3;
+  double werr = 0.0;
+  auto F1 = PushCone(9.81, depth, 4, &werr);
+  auto F4 = PushCone(4 * 9.81, depth, 4);
+  for (int b = 0; b < 4; ++b) std::printf("pen %.1f mm: F(1 g) %.4f N, F(4 g) %.4f N, ratio %.2f\n",
+                                          (b + 1) * depth / 4 * 1e3, F1[b], F4[b], F4[b] / F1[b]);
+  // the force grows with depth (bin to bin, from the second bin: the first has only the point in)
+  EXPECT_GT(F1[3], F1[1]);
+  EXPECT_GT(F1[2], F1[0]);
+  EXPECT_GT(F4[3], F4[1]);
+  // and with gravity: roughly in proportion (Table 2: F ~ N at velocities ~ N^(1/2)); Hertz contacts
+  // and a bed raised from 1 g make it approximate, so the band is wide: the deepest bin within 2 .. 8
+  EXPECT_GT(F4[3] / F1[3], 2.0);
+  EXPECT_LT(F4[3] / F1[3], 8.0);
+  // the reported work is the integral of force times velocity (same contacts, rectangle rule)
+  EXPECT_LT(werr, 0.05);
+}
+
+TEST(ProbeRun, TipAnchorRadialForceGrowsWithExpansion) {
+  DemModel m;
+  DemState s = AtGravity(4 * 9.81, m);  // 4 g: the anchor is shallow in this small bed
+  ProbeDimensions d = SmallProbe();
+  // the probe wished in place: cone point 15 mm below the surface, the bed around it relaxed first
+  double z_cone = SettledBed().surface - 15e-3;
+  // remove the grains inside the probe's volume (wished-in-place installation)
+  auto parts = MakeProbeParts(d, PoseAbove(d, z_cone), {});
+  DemState kept;
+  kept.time = s.time;
+  for (int i = 0; i < s.size(); ++i) {
+    bool touching = false;
+    for (const auto& p : parts) {
+      PartContact c;
+      touching = touching || SpherePartContact(p, s.x[i], s.y[i], s.z[i], s.radius[i], c);
+    }
+    if (!touching) AddParticle(m, kept, s.x[i], s.y[i], s.z[i], s.radius[i]);
+  }
+  ASSERT_LT(kept.size(), s.size());
+  DemWorkspace ws;
+  KinematicProbe probe(d, PoseAbove(d, z_cone), {}, kept.time);
+  DemRunOptions o;
+  o.threads = 1;  // small scene: one thread (a busy machine makes OpenMP barriers costly)
+  o.probe = &probe;
+  o.n_steps = 3000;  // settle around the probe
+  DemSummary r = DemAdvance(m, kept, ws, o);
+  ASSERT_EQ(r.status, DemStatus::kOk) << r.BriefReport();
+  const int tip = 1;  // shaft, tip, cone (no neck)
+  ASSERT_EQ(probe.parts()[tip].kind, ProbePartKind::Tip);
+  double F0 = probe.last_loads()[tip].f_radial;
+  // expand the tip anchor at 0.02 m/s to ER_T = 0.15, sampling the radial force. (At 1 g, 12 mm
+  // deep and 0.05 m/s the force peaked at ER < 0.05 and then fell: the anchor is only a few grains
+  // below the surface of this small bed and the grains above it heave; hence 4 g, 15 mm, 0.02 m/s.)
+  ProbeRates v;
+  v.v_T = 0.02;
+  probe.SetRates(v);
+  probe.RecordEvery(1);
+  double t_exp = 0.15 * d.cone_radius / v.v_T;
+  o.n_steps = std::int64_t(t_exp / m.dt);
+  r = DemAdvance(m, kept, ws, o);
+  ASSERT_EQ(r.status, DemStatus::kOk) << r.BriefReport();
+  const auto& S = probe.samples();
+  auto mean_F = [&](double er_lo, double er_hi) {
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& smp : S) {
+      double er = smp.pose.u_T / d.cone_radius;
+      if (er >= er_lo && er < er_hi) sum += smp.loads[tip].f_radial, ++n;
+    }
+    return sum / std::max(1, n);
+  };
+  double F_a = mean_F(0.0, 0.05), F_b = mean_F(0.05, 0.10), F_c = mean_F(0.10, 0.15);
+  std::printf("tip anchor radial force: rest %.4f N, ER 0-0.05 %.4f, 0.05-0.10 %.4f, 0.10-0.15 %.4f N\n", F0, F_a,
+              F_b, F_c);
+  EXPECT_GT(F_a, F0);
+  EXPECT_GT(F_b, F_a);
+  EXPECT_GT(F_c, F_b);
+  // the anchor's work: its lateral surface moves at v_T, so W ~ integral of F_radial v_T dt
+  double W_check = 0.0;
+  for (size_t k = 1; k < S.size(); ++k) W_check += S[k].loads[tip].f_radial * v.v_T * (S[k].t - S[k - 1].t);
+  double W = probe.work()[tip];
+  std::printf("tip anchor work %.6e J, F_radial v_T dt %.6e J\n", W, W_check);
+  // the end faces move radially too (rho / R of v_T) and carry a little of the work: 10 % band
+  EXPECT_NEAR(W, W_check, 0.10 * std::abs(W_check));
+  EXPECT_GT(W, 0.0);
+}
+
+}  // namespace
+}  // namespace burrow::dem
