@@ -4,46 +4,75 @@
 
 namespace burrow::dem {
 
-KinematicProbe::KinematicProbe(const ProbeDimensions& dims, const ProbePose& pose0, const ProbeRates& rates,
-                               double t0)
-    : dims_(dims), pose_ref_(pose0), pose_(pose0), rates_(rates), t_ref_(t0), t_(t0) {
+ProbeController::ProbeController(const ProbeDimensions& dims, const ProbePose& pose0, const ProbeRates& rates,
+                                 double t0)
+    : dims_(dims), pose_(pose0), rates_(rates), v_S_(rates.v_S), v_T_(rates.v_T), t_(t0) {
   parts_ = MakeProbeParts(dims_, pose_, rates_);  // validates
   work_.assign(parts_.size(), 0.0);
 }
 
-ProbePose KinematicProbe::PoseAt(double t) const {
-  double dt = t - t_ref_;
-  ProbePose p = pose_ref_;
-  p.z_cone_point += rates_.v_cone * dt;
-  p.z_shaft_bottom += rates_.v_shaft * dt;
-  p.u_S += rates_.v_S * dt;
-  p.u_T += rates_.v_T * dt;
-  p.x_cone += rates_.v_x * dt;
-  return p;
+namespace {
+void CheckServo(const AnchorServo& s, const char* which) {
+  if (!s.on) return;
+  if (!(s.mass > 0.0) || !std::isfinite(s.mass))
+    throw InputError(std::string(which) + " servo mass = " + FormatValue(s.mass) + " kg: must be finite and > 0");
+  if (!(s.damping >= 0.0) || !std::isfinite(s.damping))
+    throw InputError(std::string(which) + " servo damping = " + FormatValue(s.damping) + " N s/m: must be finite and >= 0");
+  if (!std::isfinite(s.F_app)) throw InputError(std::string(which) + " servo force = " + FormatValue(s.F_app) + " N: must be finite");
+}
+}  // namespace
+
+void ProbeController::SetShaftServo(const AnchorServo& s) {
+  CheckServo(s, "shaft anchor");
+  shaft_ = s;
 }
 
-const std::vector<ProbePart>& KinematicProbe::PartsAt(double t) {
+void ProbeController::SetTipServo(const AnchorServo& s) {
+  CheckServo(s, "tip anchor");
+  tip_ = s;
+}
+
+int ProbeController::Slot(ProbePartKind k) const {
+  for (size_t p = 0; p < parts_.size(); ++p)
+    if (parts_[p].kind == k) return int(p);
+  return -1;
+}
+
+const std::vector<ProbePart>& ProbeController::PartsAt(double t) {
+  const double h = t - t_;
   t_ = t;
-  pose_ = PoseAt(t);
-  std::vector<ProbePart> parts = MakeProbeParts(dims_, pose_, rates_);
+  if (!shaft_.on) v_S_ = rates_.v_S;
+  if (!tip_.on) v_T_ = rates_.v_T;
+  pose_.z_cone_point += rates_.v_cone * h;
+  pose_.z_shaft_bottom += rates_.v_shaft * h;
+  pose_.u_S += v_S_ * h;
+  pose_.u_T += v_T_ * h;
+  pose_.x_cone += rates_.v_x * h;
+  ProbeRates now = rates_;
+  now.v_S = v_S_, now.v_T = v_T_;
+  std::vector<ProbePart> parts = MakeProbeParts(dims_, pose_, now);
   // the slots stay fixed: a neck appearing or vanishing would shift them (and their histories)
-  BURROW_ASSERT(parts.size() == parts_.size(), "KinematicProbe: the set of parts changed (neck length crossed 0)");
+  BURROW_ASSERT(parts.size() == parts_.size(), "ProbeController: the set of parts changed (neck length crossed 0)");
   parts_ = std::move(parts);
   return parts_;
 }
 
-bool KinematicProbe::Loads(double t, double dt, const std::vector<PartLoad>& loads) {
+bool ProbeController::Loads(double t, double dt, const std::vector<PartLoad>& loads) {
   last_ = loads;
   for (size_t p = 0; p < loads.size() && p < work_.size(); ++p) work_[p] += loads[p].power * dt;
+  // force control: Newton's second law on the anchor wall with the step's measured radial force
+  auto servo = [&](const AnchorServo& s, int slot, double& v) {
+    if (!s.on || slot < 0 || dt <= 0.0) return;
+    double F = loads[size_t(slot)].f_radial;
+    // semi-implicit in the damping: v_new = (v + dt (F_app - F) / m) / (1 + dt c / m)
+    v = (v + dt * (s.F_app - F) / s.mass) / (1.0 + dt * s.damping / s.mass);
+  };
+  servo(shaft_, Slot(ProbePartKind::Shaft), v_S_);
+  servo(tip_, Slot(ProbePartKind::Tip), v_T_);
   ++steps_;
-  if (record_every_ > 0 && (steps_ - 1) % record_every_ == 0) samples_.push_back(ProbeSample{t, pose_, loads});
+  if (record_every_ > 0 && (steps_ - 1) % record_every_ == 0)
+    samples_.push_back(ProbeSample{t, pose_, v_S_, v_T_, loads});
   return pose_.z_cone_point > stop_z_;
-}
-
-void KinematicProbe::SetRates(const ProbeRates& rates) {
-  pose_ref_ = PoseAt(t_);
-  t_ref_ = t_;
-  rates_ = rates;
 }
 
 }  // namespace burrow::dem

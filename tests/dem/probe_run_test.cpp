@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
+#include "common/error.h"
 #include "dem_reference/bed.h"
 #include "dem_reference/probe_run.h"
 
@@ -99,7 +101,7 @@ std::vector<double> PushCone(double g, double depth, int bins, double* work_erro
   const double speed = 0.2 * std::sqrt(g / 9.81);
   ProbeRates v;
   v.v_cone = v.v_shaft = -speed;
-  KinematicProbe probe(d, PoseAbove(d, z0), v, s.time);
+  ProbeController probe(d, PoseAbove(d, z0), v, s.time);
   probe.StopAtConeHeight(z0 - depth);
   probe.RecordEvery(1);
   DemWorkspace ws;
@@ -147,35 +149,55 @@ TEST(ProbeRun, ConeForceGrowsWithDepthAndGravity) {
   EXPECT_LT(werr, 0.05);
 }
 
-TEST(ProbeRun, TipAnchorRadialForceGrowsWithExpansion) {
+// the probe wished in place at 4 g with its cone point 15 mm below the surface: the grains touching
+// it removed, the bed relaxed around it for 3000 steps (4 g: the anchor is shallow in this small bed)
+struct InPlace {
   DemModel m;
-  DemState s = AtGravity(4 * 9.81, m);  // 4 g: the anchor is shallow in this small bed
+  DemState s;
+  DemWorkspace ws;
   ProbeDimensions d = SmallProbe();
-  // the probe wished in place: cone point 15 mm below the surface, the bed around it relaxed first
+};
+
+void WishInPlace(InPlace& w, ProbeController*& probe_out, std::unique_ptr<ProbeController>& holder) {
+  DemState bed = AtGravity(4 * 9.81, w.m);
   double z_cone = SettledBed().surface - 15e-3;
-  // remove the grains inside the probe's volume (wished-in-place installation)
-  auto parts = MakeProbeParts(d, PoseAbove(d, z_cone), {});
-  DemState kept;
-  kept.time = s.time;
-  for (int i = 0; i < s.size(); ++i) {
+  auto parts = MakeProbeParts(w.d, PoseAbove(w.d, z_cone), {});
+  w.s.time = bed.time;
+  for (int i = 0; i < bed.size(); ++i) {
     bool touching = false;
     for (const auto& p : parts) {
       PartContact c;
-      touching = touching || SpherePartContact(p, s.x[i], s.y[i], s.z[i], s.radius[i], c);
+      touching = touching || SpherePartContact(p, bed.x[i], bed.y[i], bed.z[i], bed.radius[i], c);
     }
-    if (!touching) AddParticle(m, kept, s.x[i], s.y[i], s.z[i], s.radius[i]);
+    if (!touching) AddParticle(w.m, w.s, bed.x[i], bed.y[i], bed.z[i], bed.radius[i]);
   }
-  ASSERT_LT(kept.size(), s.size());
-  DemWorkspace ws;
-  KinematicProbe probe(d, PoseAbove(d, z_cone), {}, kept.time);
+  ASSERT_LT(w.s.size(), bed.size());
+  holder = std::make_unique<ProbeController>(w.d, PoseAbove(w.d, z_cone), ProbeRates{}, w.s.time);
+  probe_out = holder.get();
   DemRunOptions o;
-  o.threads = 1;  // small scene: one thread (a busy machine makes OpenMP barriers costly)
-  o.probe = &probe;
-  o.n_steps = 3000;  // settle around the probe
-  DemSummary r = DemAdvance(m, kept, ws, o);
+  o.threads = 1;
+  o.probe = probe_out;
+  o.n_steps = 3000;
+  DemSummary r = DemAdvance(w.m, w.s, w.ws, o);
   ASSERT_EQ(r.status, DemStatus::kOk) << r.BriefReport();
-  const int tip = 1;  // shaft, tip, cone (no neck)
-  ASSERT_EQ(probe.parts()[tip].kind, ProbePartKind::Tip);
+}
+
+TEST(ProbeRun, TipAnchorRadialForceGrowsWithExpansion) {
+  InPlace w;
+  ProbeController* pr = nullptr;
+  std::unique_ptr<ProbeController> holder;
+  WishInPlace(w, pr, holder);
+  ASSERT_TRUE(pr);
+  ProbeController& probe = *pr;
+  DemModel& m = w.m;
+  DemState& kept = w.s;
+  DemWorkspace& ws = w.ws;
+  const ProbeDimensions& d = w.d;
+  DemRunOptions o;
+  o.threads = 1;
+  o.probe = pr;
+  const int tip = probe.Slot(ProbePartKind::Tip);
+  ASSERT_EQ(tip, 1);  // shaft, tip, cone (no neck)
   double F0 = probe.last_loads()[tip].f_radial;
   // expand the tip anchor at 0.02 m/s to ER_T = 0.15, sampling the radial force. (At 1 g, 12 mm
   // deep and 0.05 m/s the force peaked at ER < 0.05 and then fell: the anchor is only a few grains
@@ -186,7 +208,7 @@ TEST(ProbeRun, TipAnchorRadialForceGrowsWithExpansion) {
   probe.RecordEvery(1);
   double t_exp = 0.15 * d.cone_radius / v.v_T;
   o.n_steps = std::int64_t(t_exp / m.dt);
-  r = DemAdvance(m, kept, ws, o);
+  DemSummary r = DemAdvance(m, kept, ws, o);
   ASSERT_EQ(r.status, DemStatus::kOk) << r.BriefReport();
   const auto& S = probe.samples();
   auto mean_F = [&](double er_lo, double er_hi) {
@@ -212,6 +234,52 @@ TEST(ProbeRun, TipAnchorRadialForceGrowsWithExpansion) {
   // the end faces move radially too (rho / R of v_T) and carry a little of the work: 10 % band
   EXPECT_NEAR(W, W_check, 0.10 * std::abs(W_check));
   EXPECT_GT(W, 0.0);
+}
+
+}  // namespace
+}  // namespace burrow::dem
+
+namespace burrow::dem {
+namespace {
+
+// force control (SE/TAE style): the tip anchor driven by an applied radial force comes to rest
+// where the grains push back with that force
+TEST(ProbeRun, ForceControlledTipAnchorSettlesAtTheAppliedForce) {
+  InPlace w;
+  ProbeController* probe = nullptr;
+  std::unique_ptr<ProbeController> holder;
+  WishInPlace(w, probe, holder);
+  ASSERT_TRUE(probe);
+  const int tip = probe->Slot(ProbePartKind::Tip);
+  // wall mass rho_p pi R_c^2 h_TCyl (steel); damping near critical for the bed's stiffness here
+  // (dF/du ~ 500 N/m measured from the kinematic expansion): c = 2 sqrt(K m) ~ 1.5 N s/m
+  AnchorServo servo;
+  servo.on = true;
+  servo.F_app = 0.15;
+  servo.mass = 8050.0 * kPi * w.d.cone_radius * w.d.cone_radius * w.d.tip_length;
+  servo.damping = 1.5;
+  probe->SetTipServo(servo);
+  probe->RecordEvery(1);
+  DemRunOptions o;
+  o.threads = 1;
+  o.probe = probe;
+  o.n_steps = 6000;
+  DemSummary r = DemAdvance(w.m, w.s, w.ws, o);
+  ASSERT_EQ(r.status, DemStatus::kOk) << r.BriefReport();
+  // the last 1000 steps: mean radial force and the expansion reached
+  const auto& S = probe->samples();
+  double F = 0.0, v = 0.0;
+  for (size_t k = S.size() - 1000; k < S.size(); ++k) F += S[k].loads[tip].f_radial, v += std::abs(S[k].v_T);
+  F /= 1000, v /= 1000;
+  double ER = probe->pose().u_T / w.d.cone_radius;
+  std::printf("force control: F_app %.3f N -> F_radial %.4f N, mean |v_T| %.2e m/s, ER_T %.4f\n", servo.F_app, F, v, ER);
+  EXPECT_NEAR(F, servo.F_app, 0.10 * servo.F_app);  // grain-scale noise of a ~40-contact anchor
+  EXPECT_LT(v, 1e-3);                               // at rest: below the study's settling velocity
+  EXPECT_GT(ER, 0.01);
+  EXPECT_LT(ER, 0.15);
+  AnchorServo bad = servo;
+  bad.mass = 0.0;
+  EXPECT_THROW(probe->SetTipServo(bad), InputError);
 }
 
 }  // namespace
