@@ -2,6 +2,7 @@
 // (issue 7). Three subcommands; bench/liggghts_compare.sh runs them and LIGGGHTS in one go.
 //
 //   liggghts_compare prepare <dir>            settle a ~40,000-grain bed in the chamber, save <dir>/bed.txt
+//   liggghts_compare relax <dir> <q> <f>      q overdamped + f free steps on the saved bed, save it again
 //   liggghts_compare export <dir> <steps>     write <dir>/bed.data + <dir>/in.bench for LIGGGHTS
 //   liggghts_compare run <dir> <steps> <threads> [repeats]
 //                                             load the bed, time <steps> steps, print one JSON line
@@ -135,26 +136,36 @@ DemState LoadBed(const DemModel& m, const std::string& path) {
 }
 
 int Prepare(const std::string& dir) {
-  // fast generation: random insertion at solid fraction 0.35, fall and compaction at 20 g (overlaps
-  // stay < 2% of r), unloading to 1 g with a velocity quench, a free relaxation at 1 g, then a sort
-  const DemModel m20 = BuildDemModel(SceneSpec(20 * kGravity));
+  // Fast generation. With the real stiffness the time step is 0.18 us and a fall of a few cm takes
+  // ~5e5 steps, so the bed is made with grains 1024x softer (G = 31 MPa: dt 32x larger, overlaps
+  // < 0.6% of r at rest): random insertion at solid fraction 0.35, fall and settle at 1 g (saved
+  // as bed_soft.txt); then G grows by 2^(1/10) every 100 steps up to the real 32 GPa, and a free
+  // relaxation. The stiff bed still breathes after this (its contacts are ~1e-5 r deep): `relax`
+  // finishes it (bench/liggghts_compare.sh runs relax 3000 3000, then relax 0 8000).
   const DemModel m1 = BuildDemModel(SceneSpec(kGravity));
+  auto soft = [&](int halvings) {
+    DemSpec sp = SceneSpec(kGravity);
+    sp.grain = MaterialFromShearModulus(32e9 / std::ldexp(1.0, halvings), sp.grain.poisson, sp.grain.density,
+                                        sp.grain.restitution, sp.grain.friction);
+    return BuildDemModel(sp);
+  };
+  const DemModel m_soft = soft(10);
   BedSpec bed;
   bed.n_particles = kParticles;
   bed.chamber_radius = kChamber;
   bed.insertion_fraction = 0.35;
   bed.seed = 7;
   auto t0 = std::chrono::steady_clock::now();
-  DemState s = InsertColumn(m20, bed);
+  DemState s = InsertColumn(m_soft, bed);
   DemWorkspace ws;
   double M = 0, d = 0;
   for (int i = 0; i < s.size(); ++i) M += s.mass[i], d += 2 * s.radius[i] / s.size();
   DemRunOptions o;
   o.threads = 2;
-  auto report = [&](const char* phase, const DemSummary& sum, double g) {
+  auto report = [&](const char* phase, const DemSummary& sum) {
     double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "%s step %lld: KE/(M g d) = %.3g, contacts %lld, rebuilds %lld, max overlap %.4f r, %.0f s\n",
-                 phase, (long long)s.step, KineticWithSpin(s) / (M * g * d), (long long)sum.contacts,
+    std::fprintf(stderr, "%s step %lld: KE/(M g d) = %.3g, contacts %lld, rebuilds %lld, max overlap %.5f r, %.0f s\n",
+                 phase, (long long)s.step, KineticWithSpin(s) / (M * kGravity * d), (long long)sum.contacts,
                  (long long)sum.rebuilds, sum.max_overlap_ratio, el);
   };
   auto check = [&](const DemSummary& sum) {
@@ -163,32 +174,55 @@ int Prepare(const std::string& dir) {
       std::exit(1);
     }
   };
-  // phase 1: 20 g until the kinetic energy has decayed
-  o.n_steps = 5000;
-  for (int chunk = 0; chunk < 60; ++chunk) {
-    DemSummary sum = DemAdvance(m20, s, ws, o);
-    check(sum);
-    report("20g", sum, 20 * kGravity);
-    if (chunk % 4 == 3) SortParticles(m20, s, ws, 2);
-    if (chunk >= 8 && KineticWithSpin(s) / (M * 20 * kGravity * d) < 1e-5) break;
-  }
-  // phase 2: 1 g, velocities halved every 1000 steps while the bed unloads
-  s.forces_valid = false;
-  o.n_steps = 1000;
-  for (int chunk = 0; chunk < 30; ++chunk) {
-    DemSummary sum = DemAdvance(m1, s, ws, o);
-    check(sum);
+  auto quench = [&]() {
     for (auto* v : {&s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz})
       for (double& x : *v) x *= 0.5;
     s.forces_valid = false;
-    if (chunk % 5 == 4) report("1g quench", sum, kGravity);
+  };
+  const std::string soft_path = dir + "/bed_soft.txt";
+  mkdir(dir.c_str(), 0755);
+  if (std::ifstream(soft_path).good()) {
+    s = LoadBed(m_soft, soft_path);  // the soft bed of an earlier prepare
+    std::fprintf(stderr, "soft bed read from %s\n", soft_path.c_str());
+  } else {
+    // phase 1: soft grains, fall and settle at 1 g until the kinetic energy has decayed
+    o.n_steps = 2000;
+    for (int chunk = 0; chunk < 25; ++chunk) {
+      DemSummary sum = DemAdvance(m_soft, s, ws, o);
+      check(sum);
+      report("soft", sum);
+      if (chunk % 5 == 4) SortParticles(m_soft, s, ws, 2);
+      if (chunk >= 8 && KineticWithSpin(s) / (M * kGravity * d) < 1e-5) break;
+    }
+    // phase 2: a short quench of the soft bed
+    o.n_steps = 200;
+    for (int chunk = 0; chunk < 10; ++chunk) {
+      check(DemAdvance(m_soft, s, ws, o));
+      quench();
+    }
+    SortParticles(m_soft, s, ws, 2);
+    SaveBed(soft_path, s);
   }
-  // phase 3: free relaxation at 1 g (no quench)
-  o.n_steps = 5000;
-  for (int chunk = 0; chunk < 4; ++chunk) {
+  // phase 3: stiffen to the real grains gradually (G x 2^(1/10) every 100 steps, 10 doublings),
+  // so that the bed follows quasi-statically; the contact damping takes the released energy
+  // (a velocity quench here holds the strain in and the bed jumps when it is released)
+  for (int q = 99; q >= 0; --q) {
+    DemSpec sp = SceneSpec(kGravity);
+    sp.grain = MaterialFromShearModulus(32e9 / std::pow(2.0, 0.1 * q), sp.grain.poisson, sp.grain.density,
+                                        sp.grain.restitution, sp.grain.friction);
+    const DemModel mk = q == 0 ? m1 : BuildDemModel(sp);
+    s.forces_valid = false;
+    o.n_steps = 100;
+    DemSummary sum = DemAdvance(mk, s, ws, o);
+    check(sum);
+    if (q % 10 == 0) report(q == 0 ? "G 32 GPa" : "stiffen", sum);
+  }
+  // phase 4: free relaxation of the real bed
+  o.n_steps = 2000;
+  for (int chunk = 0; chunk < 3; ++chunk) {
     DemSummary sum = DemAdvance(m1, s, ws, o);
     check(sum);
-    report("1g free", sum, kGravity);
+    report("free", sum);
   }
   SortParticles(m1, s, ws, 2);
   s.id.assign(s.size(), 0);
@@ -206,6 +240,44 @@ int Prepare(const std::string& dir) {
               s.size(), g.pair, g.floor, g.cylinder, 2.0 * g.pair / s.size(),
               (2.0 * g.pair + g.floor + g.cylinder) / s.size(), g.top, 1 - rho_b / m1.spec.grain.density,
               KineticWithSpin(s) / (M * kGravity * d), (long long)s.step, m1.dt);
+  return 0;
+}
+
+// A last relaxation of a saved bed at the real stiffness: `steps` steps with the velocities scaled by
+// 0.8 every 20 steps (overdamped: the stiff bed's contacts are ~1e-5 r deep, so any vibration
+// opens them), then `free_steps` free steps; saves the bed again and reports its contacts.
+int Relax(const std::string& dir, long steps, long free_steps) {
+  const DemModel m = BuildDemModel(SceneSpec(kGravity));
+  DemState s = LoadBed(m, dir + "/bed.txt");
+  DemWorkspace ws;
+  DemRunOptions o;
+  o.threads = 2;
+  double M = 0, d = 0;
+  for (int i = 0; i < s.size(); ++i) M += s.mass[i], d += 2 * s.radius[i] / s.size();
+  o.n_steps = 20;
+  DemSummary sum;
+  for (long n = 0; n < steps; n += 20) {
+    sum = DemAdvance(m, s, ws, o);
+    if (sum.status != DemStatus::kOk) return 1;
+    for (auto* v : {&s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz})
+      for (double& x : *v) x *= 0.8;
+    s.forces_valid = false;
+    if (n % 1000 == 0)
+      std::fprintf(stderr, "relax quench step %ld: KE/(M g d) = %.3g, contacts %lld\n", n,
+                   KineticWithSpin(s) / (M * kGravity * d), (long long)sum.contacts);
+  }
+  o.n_steps = 500;
+  for (long n = 0; n < free_steps; n += 500) {
+    sum = DemAdvance(m, s, ws, o);
+    if (sum.status != DemStatus::kOk) return 1;
+    std::fprintf(stderr, "relax free step %ld: KE/(M g d) = %.3g, contacts %lld\n", n,
+                 KineticWithSpin(s) / (M * kGravity * d), (long long)sum.contacts);
+  }
+  SortParticles(m, s, ws, 2);
+  SaveBed(dir + "/bed.txt", s);
+  Geometry g = Contacts(m, s);
+  std::printf("{\"relaxed_steps\": %ld, \"pair_contacts\": %ld, \"coordination_pairs\": %.3f, \"ke_ratio\": %.3g}\n",
+              steps + free_steps, g.pair, 2.0 * g.pair / s.size(), KineticWithSpin(s) / (M * kGravity * d));
   return 0;
 }
 
@@ -306,11 +378,13 @@ int main(int argc, char** argv) {
   try {
     std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd == "prepare" && argc == 3) return Prepare(argv[2]);
+    if (cmd == "relax" && argc == 5) return Relax(argv[2], std::atol(argv[3]), std::atol(argv[4]));
     if (cmd == "export" && argc == 4) return Export(argv[2], std::atol(argv[3]));
     if (cmd == "run" && (argc == 5 || argc == 6))
       return Run(argv[2], std::atol(argv[3]), std::atoi(argv[4]), argc == 6 ? std::atoi(argv[5]) : 1);
     std::fprintf(stderr,
-                 "usage: liggghts_compare prepare <dir> | export <dir> <steps> | run <dir> <steps> <threads> [repeats]\n");
+                 "usage: liggghts_compare prepare <dir> | relax <dir> <quench_steps> <free_steps> | export <dir> <steps> | "
+                 "run <dir> <steps> <threads> [repeats]\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "liggghts_compare: %s\n", e.what());

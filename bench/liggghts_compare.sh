@@ -8,7 +8,10 @@
 #   build_dir  a build with the liggghts_compare target (default build-lig)
 #   steps      steps per measurement (default 2000)
 #   repeats    measurements per configuration (default 3)
-# The bed is prepared once (a few minutes on 2 cores) and cached in <build_dir>/liggghts_compare/bed.txt.
+# BASE_EXE=<path>: also time an earlier liggghts_compare binary (before/after an engine change) in
+# the same run, reported as "burrow (base)".
+# The bed is prepared once (prepare + relax: ~15 min on a busy 2-core machine) and cached in
+# <build_dir>/liggghts_compare/bed.txt.
 # Needs: liggghts, mpirun (Debian packages liggghts, openmpi-bin; scripts/install-deps.sh), python3.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -24,14 +27,29 @@ command -v liggghts >/dev/null || { echo "liggghts_compare.sh: liggghts not foun
 
 # OpenMPI refuses to run as root without these
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# OpenMP threads sleep at barriers instead of spinning: on a shared machine a spinning barrier
+# waits for a time slice (docs/dem.md); it costs ~10 us per step here, < 1% of a step
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 t_start=$(date +%s)
 if [ ! -f "$dir/bed.txt" ]; then
   echo "preparing the bed (once) ..." >&2
   "$exe" prepare "$dir" > "$dir/prepare.json" 2> "$dir/prepare.log"
+  # the stiff bed still breathes after prepare: an overdamped relaxation, then a long free one
+  "$exe" relax "$dir" 3000 3000 > "$dir/relax1.json" 2>> "$dir/prepare.log"
+  "$exe" relax "$dir" 0 8000 > "$dir/relax2.json" 2>> "$dir/prepare.log"
+  python3 - "$dir" <<'PY'
+import json, sys
+d = sys.argv[1]
+p = json.load(open(d + "/prepare.json")); r = json.load(open(d + "/relax2.json"))
+p.update(pair_contacts=r["pair_contacts"], coordination_pairs=r["coordination_pairs"], ke_ratio=r["ke_ratio"],
+         relaxed_steps=6000 + r["relaxed_steps"])
+json.dump(p, open(d + "/prepare.json", "w"))
+PY
 fi
 "$exe" export "$dir" "$steps" > "$dir/export.json"
 
 runs=$dir/runs.jsonl
+if [ -z "${REPORT_ONLY:-}" ]; then  # REPORT_ONLY=1: rewrite the report from the last runs.jsonl
 : > "$runs"
 load() { cut -d' ' -f1 /proc/loadavg; }
 for rep in $(seq 1 "$repeats"); do
@@ -42,6 +60,15 @@ for rep in $(seq 1 "$repeats"); do
     line=$($cmd)
     echo "{\"load\": $l, \"rep\": $rep, \"command\": \"$cmd\", \"result\": $line}" >> "$runs"
   done
+  if [ -n "${BASE_EXE:-}" ]; then
+    for t in 1 2; do
+      l=$(load)
+      cmd="$BASE_EXE run $dir $steps $t 1"
+      echo "rep $rep: burrow base $t thread(s), load $l" >&2
+      line=$($cmd)
+      echo "{\"load\": $l, \"rep\": $rep, \"base\": true, \"command\": \"$cmd\", \"result\": $line}" >> "$runs"
+    done
+  fi
   for np in 1 2; do
     l=$(load)
     log=$dir/log.np$np.rep$rep
@@ -51,6 +78,7 @@ for rep in $(seq 1 "$repeats"); do
     echo "{\"load\": $l, \"rep\": $rep, \"command\": \"cd $dir && $cmd\", \"liggghts_log\": \"$log\", \"ranks\": $np}" >> "$runs"
   done
 done
+fi
 t_total=$(( $(date +%s) - t_start ))
 
 python3 - "$runs" "$dir" "$out" "$steps" "$repeats" "$t_total" <<'EOF'
@@ -93,7 +121,7 @@ series = {"burrow_1": [], "burrow_2": [], "liggghts_1": [], "liggghts_2": []}
 for r in runs:
     if "result" in r:
         d = dict(r["result"]); d["load"] = r["load"]; d["command"] = r["command"]
-        series["burrow_%d" % d["threads"]].append(d)
+        series.setdefault(("base_%d" if r.get("base") else "burrow_%d") % d["threads"], []).append(d)
     else:
         d = parse_liggghts(r["liggghts_log"]); d["load"] = r["load"]; d["command"] = r["command"]
         series["liggghts_%d" % r["ranks"]].append(d)
@@ -126,15 +154,22 @@ md.append("Scene: %d grains, radii uniform in [0.9, 1.1] mm, quartz sand (G = 32
           "e = 0.5, mu = 0.275), steel floor and chamber cylinder R_c = 45 mm (E = 187 GPa, nu = 0.265, "
           "grain-wall mu = 0.275), free rotation, g = 9.81 m/s2, dt = %.4g s (0.2 T_R), skin 0.33 mm, "
           "%d steps from the saved bed, both starting with zero tangential history.\n" % (prep["particles"], prep["dt_s"], steps))
-md.append("Bed: %d pair contacts = **%.2f contacts per grain** (%.2f counting %d floor and %d cylinder contacts), "
-          "core porosity %.3f, bed top %.1f mm, KE/(M g d) = %.2g when saved.\n" % (
-              prep["pair_contacts"], prep["coordination_pairs"], prep["coordination_with_walls"], prep["floor_contacts"],
-              prep["cylinder_contacts"], prep["porosity_core"], 1e3 * prep["bed_top_m"], prep["ke_ratio"]))
+n = prep["particles"]
+md.append("Bed (as saved): %d grain-grain contacts = **%.2f contacts per grain** (%.2f counting its %d floor and %d "
+          "cylinder contacts), core porosity %.3f, bed top %.1f mm, KE/(M g d) = %.2g.\n" % (
+              exp["pair_contacts"], 2.0 * exp["pair_contacts"] / n,
+              (2.0 * exp["pair_contacts"] + exp["floor_contacts"] + exp["cylinder_contacts"]) / n, exp["floor_contacts"],
+              exp["cylinder_contacts"], prep["porosity_core"], 1e3 * prep["bed_top_m"], prep["ke_ratio"]))
 md.append("| engine | particle-steps/s (median) | all runs | burrow / LIGGGHTS |\n|---|---|---|---|")
 md.append("| burrow, 1 thread | **%s** | %s | **%.2f** |" % (M(med["burrow_1"]), all_("burrow_1"), result["ratio_burrow_over_liggghts"]["1"]))
 md.append("| LIGGGHTS, 1 rank | **%s** | %s | |" % (M(med["liggghts_1"]), all_("liggghts_1")))
 md.append("| burrow, 2 threads | **%s** | %s | **%.2f** |" % (M(med["burrow_2"]), all_("burrow_2"), result["ratio_burrow_over_liggghts"]["2"]))
 md.append("| LIGGGHTS, 2 ranks | **%s** | %s | |" % (M(med["liggghts_2"]), all_("liggghts_2")))
+for t in (1, 2):
+    k = "base_%d" % t
+    if k in series:
+        md.append("| burrow (base: `%s`), %d thread(s) | %s | %s | %.2f |" % (
+            os.path.basename(series[k][0]["command"].split()[0]), t, M(med[k]), all_(k), med[k] / med["liggghts_%d" % t]))
 md.append("")
 md.append("Same physics, checked at the start and the end of the runs (first repeat):\n")
 md.append("| quantity | burrow | LIGGGHTS |\n|---|---|---|")
@@ -146,12 +181,12 @@ md.append("| kinetic energy after %d steps [J] | %.4g | %.4g |" % (steps, b1["ke
 md.append("| neighbour list rebuilds | %d | %s |" % (b1["rebuilds"], l1["neighbor_builds"]))
 md.append("| particles at the end | %d | %d |" % (b1["particles"], l1["atoms_end"]))
 md.append("")
-md.append("LIGGGHTS' own timing breakdown (1 rank, first repeat, %% of loop): " +
+md.append("LIGGGHTS' own timing breakdown (1 rank, first repeat, % of loop): " +
           ", ".join("%s %.1f" % (k, v) for k, v in l1["timing_percent"].items()) + ".\n")
 md.append("Commands (from `%s`):\n" % os.path.relpath(bed_dir))
 md.append("```")
 seen = set()
-for k in ("burrow_1", "burrow_2", "liggghts_1", "liggghts_2"):
+for k in [k for k in ("burrow_1", "burrow_2", "liggghts_1", "liggghts_2", "base_1", "base_2") if k in series]:
     c = series[k][0]["command"]
     md.append(c)
 md.append("```\n")
