@@ -25,6 +25,7 @@
 #include "common/text.h"
 #include "dem_reference/bed_io.h"
 #include "dem_reference/bed_prepare.h"
+#include "dem_reference/probe_run.h"
 
 namespace burrow::cli {
 namespace {
@@ -39,6 +40,7 @@ struct DemArgs {
   std::vector<std::string> sets, params;
   int threads = -1;
   bool resume = false, no_cache = false, no_plots = false;
+  std::string stage = "bed";  // the last stage to run: bed, ip
 };
 
 // everything the stages share
@@ -292,6 +294,113 @@ bool BedStage(DemContext& c) {
   return true;
 }
 
+
+// ---- stage: ip (initial penetration) ----------------------------------------------------------
+// The closed probe (probe.* keys, not scaled by dem.chamber_scale) is pushed down the chamber's axis
+// at ip.velocity from 1 mm above the settled bed's surface until its cone point is ip.depth below
+// it (depths from the bed's mean surface height). Q_T: the grains' vertical force on the cone and the tip cylinder (and the neck); Q_S: on the
+// shaft (its side and its bottom shoulder). The probe's friction is probe.friction (mu_p).
+bool IpStage(DemContext& c) {
+  const Scene& sc = c.loaded.scene;
+  const DemArgs& a = c.args;
+  auto t0 = std::chrono::steady_clock::now();
+  DemSpec spec = PhaseModel(c.setup, 2).spec;
+  spec.probe = spec.wall;
+  spec.probe.friction = sc.probe.friction;
+  DemModel model = BuildDemModel(spec);
+  DemState& st = c.bed.state;
+  // the bed's surface: its mean height (solid volume / ((1 - n) area)), not the highest grain
+  const double surface = c.meas.surface_height;
+  ProbeDimensions d;
+  d.shaft_radius = 0.5 * sc.probe.shaft_diameter, d.cone_radius = 0.5 * sc.probe.cone_diameter;
+  d.shaft_length = sc.probe.shaft_length, d.neck_length = sc.probe.neck_length;
+  d.tip_length = sc.probe.tip_length, d.cone_angle = sc.probe.cone_angle;
+  const double z_start = surface + 1e-3, z_end = surface - sc.ip.depth;
+  if (z_end < 2.0 * spec.r_max)
+    throw InputError("ip.depth = " + FormatValue(sc.ip.depth) + " m: the settled bed is only " + FormatValue(surface) +
+                     " m deep (dem.chamber_scale x chamber.height); the cone point must stay two grains above the floor");
+  const double h_cone = d.cone_radius / std::tan(0.5 * d.cone_angle * M_PI / 180.0);
+  ProbePose pose;
+  pose.z_cone_point = z_start;
+  pose.z_shaft_bottom = z_start + h_cone + d.tip_length + d.neck_length;
+  ProbeRates rates;
+  rates.v_cone = rates.v_shaft = -sc.ip.velocity;
+  ProbeController probe(d, pose, rates, st.time);
+  probe.StopAtConeHeight(z_end);
+  const std::int64_t n_total = std::int64_t(std::ceil((z_start - z_end) / sc.ip.velocity / model.dt)) + 10;
+  probe.RecordEvery(int(std::max<std::int64_t>(1, n_total / 400)));
+  DemWorkspace ws;
+  DemRunOptions o;
+  o.threads = c.threads;
+  o.probe = &probe;
+  o.n_steps = 2000;
+  st.forces_valid = false;
+  st.contacts.valid = false;
+  std::int64_t steps = 0;
+  DemSummary r;
+  while (steps < n_total) {
+    r = DemAdvance(model, st, ws, o);
+    steps += r.steps;
+    std::fprintf(stderr, "\r  ip: depth %.4f of %.4f m, %lld steps", z_start - 1e-3 - probe.pose().z_cone_point,
+                 sc.ip.depth, (long long)steps);
+    if (r.status != DemStatus::kOk || g_dem_stop) break;
+  }
+  std::fprintf(stderr, "\n");
+  const bool reached = probe.pose().z_cone_point <= z_end + 1e-12;
+  if (g_dem_stop && !reached) {
+    c.status = "interrupted";
+  } else if (!reached) {
+    c.status = "dem_failure";
+    c.summary["message"] = "initial penetration stopped: " + r.BriefReport();
+  }
+  // Q_T and Q_S against the cone point's depth
+  const int shaft = probe.Slot(ProbePartKind::Shaft);
+  auto q = [&](const std::vector<PartLoad>& L, double& QT, double& QS) {
+    QT = QS = 0.0;
+    for (size_t p = 0; p < L.size(); ++p) (int(p) == shaft ? QS : QT) += L[p].fz;
+  };
+  std::ostringstream csv;
+  csv << "depth_m,Q_T_N,Q_S_N,contacts\n";
+  double QT_end = 0.0, QS_max = 0.0;
+  for (const auto& smp : probe.samples()) {
+    double QT, QS;
+    q(smp.loads, QT, QS);
+    int n = 0;
+    for (const auto& l : smp.loads) n += l.contacts;
+    double depth = surface - smp.pose.z_cone_point;
+    csv << FormatValue(depth) << ',' << FormatValue(QT) << ',' << FormatValue(QS) << ',' << n << '\n';
+    QS_max = std::max(QS_max, QS);
+  }
+  double QS_end;
+  q(probe.last_loads(), QT_end, QS_end);
+  QS_max = std::max(QS_max, QS_end);
+  double W = 0.0;
+  for (double w : probe.work()) W += w;
+  c.summary["ip"] = {{"depth", surface - probe.pose().z_cone_point}, {"Q_T_end", QT_end}, {"Q_S_max", QS_max},
+                     {"work", W}, {"steps", steps}, {"surface_height", surface}};
+  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.wall_time += wall;
+  std::ostringstream rep;
+  rep << "\nInitial penetration (DEM, " << st.size() << " grains, probe d_c " << FormatValue(sc.probe.cone_diameter)
+      << " m at " << FormatValue(sc.ip.velocity) << " m/s)\n"
+      << "  depth reached      " << Fmt("%.4f", surface - probe.pose().z_cone_point) << " m of "
+      << FormatValue(sc.ip.depth) << " m (" << steps << " steps, " << Fmt("%.1f", wall) << " s)\n"
+      << "  Q_T at the end     " << Fmt("%.4g", QT_end) << " N\n"
+      << "  Q_S max            " << Fmt("%.4g", QS_max) << " N\n"
+      << "  work               " << Fmt("%.4g", W) << " J\n";
+  c.report += rep.str();
+  WriteFileAtomic(a.out + "/ip.csv", csv.str());
+  if (!a.no_plots) {
+    std::string why;
+    if (!Plot(a.out, {"ip", "Initial penetration (DEM), N = " + FormatValue(sc.gravity.N), "force [N]", "depth [m]",
+                      {{"Q_T (cone + tip)", "ip.csv", "2:1", "lines"}, {"Q_S (shaft)", "ip.csv", "3:1", "lines"}},
+                      false, false, "set yrange [*:*] reverse"},
+              &why))
+      std::fprintf(stderr, "burrow: warning: figures skipped: %s\n", why.c_str());
+  }
+  return c.status == "ok" || c.status == "porosity_off_target";
+}
+
 struct Stage {
   const char* name;
   std::function<bool(DemContext&)> run;
@@ -299,7 +408,7 @@ struct Stage {
 
 // the stages in order; the probe (IP) and the cycle follow the bed in later issues
 const std::vector<Stage>& Stages() {
-  static const std::vector<Stage> stages = {{"bed", BedStage}};
+  static const std::vector<Stage> stages = {{"bed", BedStage}, {"ip", IpStage}};
   return stages;
 }
 
@@ -325,6 +434,9 @@ void AddDemCommand(CLI::App& app) {
   cmd->add_option("--cache-dir", a->cache_dir, "settled-bed cache folder");
   cmd->add_flag("--no-cache", a->no_cache, "neither read nor write the bed cache");
   cmd->add_flag("--no-plots", a->no_plots, "do not render figures");
+  cmd->add_option("--stage", a->stage, "last stage to run: bed (prepare and report the bed), ip (then the "
+                                       "initial penetration to ip.depth)")
+      ->check(CLI::IsMember({"bed", "ip"}));
   cmd->callback([a]() {
     // everything that can be wrong with the input is checked before anything is written
     DemContext c{*a, LoadSceneWithParams(a->scene, a->params, a->sets), {}};
@@ -332,6 +444,10 @@ void AddDemCommand(CLI::App& app) {
     c.threads = a->threads >= 0 ? a->threads : c.loaded.scene.dem.threads;
     c.quiet = a->json == "-";
     if (!a->no_cache) c.cache_file = CacheDir(*a) + "/" + KeyHex(c.setup.key) + ".bed";
+    if (a->stage == "ip" && c.loaded.scene.ip.depth > 0.9 * c.setup.bed_height)
+      throw InputError("ip.depth = " + FormatValue(c.loaded.scene.ip.depth) + " m: the DEM bed is " +
+                       FormatValue(c.setup.bed_height) + " m high (dem.chamber_scale x chamber.height); "
+                       "use ip.depth <= 0.9 x the bed height");
     if (!a->resume && fs::exists(a->out + "/checkpoint.bed"))
       throw InputError("dem: " + a->out + "/checkpoint.bed exists (an interrupted run): continue it with --resume, "
                        "or remove it, or use another --out");
@@ -347,7 +463,7 @@ void AddDemCommand(CLI::App& app) {
     for (const auto& st : Stages()) {
       bool go_on = st.run(c);
       done.push_back(st.name);
-      if (!go_on) break;
+      if (!go_on || a->stage == st.name) break;
     }
     c.summary["status"] = c.status;
     c.summary["solver"] = {{"wall_time_s", c.wall_time},

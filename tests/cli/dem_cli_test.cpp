@@ -3,6 +3,8 @@
 // the bed recomputed; --json - puts only JSON on stdout.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -102,3 +104,45 @@ TEST(DemCli, TinySceneWritesJsonAndUsesTheCache) {
 }
 
 }  // namespace
+
+// the initial-penetration stage: the probe pushed into the tiny bed writes Q_T and Q_S against depth
+TEST(DemCli, IpStageWritesForcesAgainstDepth) {
+  fs::path dir = TempDir("tiny_ip");
+  fs::create_directories(dir);
+  const fs::path scene = dir / "tiny.toml", cache = dir / "cache", out = dir / "out";
+  std::ofstream(scene) << "[dem]\nzone_radii = [0.5, 1.0]\nzone_scales = [20, 30]\nchamber_scale = 0.05\n"
+                          "stiffness_scale = 1e-3\nsize_ratio = 1.2\ninsertion_fraction = 0.3\n"
+                          "[probe]\ncone_diameter = 0.006\nshaft_diameter = 0.0065\nshaft_length = 0.005\n"
+                          "neck_length = 0.001\ntip_length = 0.005\n[ip]\ndepth = 0.018\nvelocity = 0.4\n";
+  const std::string base = "dem " + scene.string() + " --cache-dir " + cache.string() + " --threads 1 --no-plots";
+  auto r = Burrow(base + " --stage ip --out " + out.string() + " --json -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("ip")) << r.out;
+  EXPECT_NEAR(j["ip"]["depth"].get<double>(), 0.018, 1e-4);
+  EXPECT_GE(j["ip"]["Q_T_end"].get<double>(), 0.0);
+  EXPECT_GE(j["ip"]["Q_S_max"].get<double>(), 0.0);
+  EXPECT_TRUE(std::isfinite(j["ip"]["work"].get<double>()));
+  EXPECT_EQ(j["solver"]["stages_run"].size(), 2u);
+  ASSERT_TRUE(fs::exists(out / "ip.csv"));
+  std::ifstream csv(out / "ip.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "depth_m,Q_T_N,Q_S_N,contacts");
+  int rows = 0;
+  double max_QT = 0.0;
+  for (std::string line; std::getline(csv, line); ++rows) {
+    double depth, QT, QS;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &depth, &QT, &QS), 3) << line;
+    max_QT = std::max(max_QT, QT);
+  }
+  EXPECT_GT(rows, 100);
+  EXPECT_GT(max_QT, 0.0);  // the cone met the grains
+
+  // an ip.depth the bed cannot hold: one error naming the key, exit 2, no output folder
+  const fs::path out2 = dir / "out_deep";
+  auto bad = Burrow(base + " --stage ip --set ip.depth=0.05 --out " + out2.string());
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("ip.depth = 0.05"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(out2));
+}
