@@ -476,6 +476,10 @@ void AddDemCommand(CLI::App& app) {
     if (!a->json.empty()) WriteJson(c.summary, a->json);
     if (c.quiet) std::fputs(c.report.c_str(), stderr);
     else std::fputs(c.report.c_str(), stdout);
+    // the outputs above are complete and say where it stopped; the exit code says it failed
+    if (c.status == "dem_failure")
+      throw NumericalError(c.summary.value("message", std::string("the DEM run failed")) +
+                           " (stiffer grains: raise dem.stiffness_scale; or a smaller dem.time_step_safety)");
   });
 }
 
