@@ -771,7 +771,11 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
     sum.max_overlap_ratio = fs.max_ratio;
     sum.contacts = fs.contacts;
     s.forces_valid = true;
-    if (opt.probe) {
+    if (fs.max_ratio > model.spec.max_overlap_ratio)
+      fail(DemStatus::kExcessiveOverlap, "overlap " + FormatValue(fs.max_ratio) + " of the smaller radius > " +
+                                             FormatValue(model.spec.max_overlap_ratio) +
+                                             " at the start (overlapping particles in the initial state)");
+    if (opt.probe && sum.status == DemStatus::kOk) {
       ReduceLoads(ws, N, loads);
       if (!opt.probe->Loads(s.time, 0.0, loads)) fail(DemStatus::kStoppedByObserver, "stopped by the probe driver");
     }

@@ -198,7 +198,10 @@ TEST(DemStress, CoincidentGrainsStopWithANamedStatus) {
   o.n_steps = 10;
   DemSummary sum = DemAdvance(m, s, ws, o);
   ExpectContract(m, s, sum, o.n_steps, "coincident grains");
-  EXPECT_NE(sum.status, DemStatus::kOk);
+  // caught by the set-up evaluation, before any step
+  EXPECT_EQ(sum.status, DemStatus::kExcessiveOverlap) << sum.BriefReport();
+  EXPECT_NE(sum.message.find("at the start"), std::string::npos) << sum.message;
+  EXPECT_EQ(sum.steps, 0);
 }
 
 }  // namespace

@@ -493,7 +493,7 @@ TEST(DemEngine, InstabilityStopsWithStatus) {
   o.n_steps = 10;
   DemSummary sum = DemAdvance(m, s, ws, o);
   EXPECT_EQ(sum.status, DemStatus::kExcessiveOverlap);
-  EXPECT_EQ(sum.steps, 1);
+  EXPECT_EQ(sum.steps, 0);  // caught by the set-up evaluation, before the first step
   EXPECT_NE(sum.message.find("overlap"), std::string::npos) << sum.message;
   DemState t;
   AddParticle(m, t, 0, 0, 0, kR, NAN, 0, 0);
