@@ -9,6 +9,7 @@
 #include "common/soil_state.h"
 #include "rom/cavity.h"
 #include "rom/cone.h"
+#include "rom/smooth_min.h"
 
 namespace burrow::rom {
 namespace {
@@ -28,7 +29,6 @@ Spline MakeSpline(const std::vector<double>& x, const std::vector<double>& y) {
   return s;
 }
 
-double SmoothMin(double p, double q, double m) { return std::pow(std::pow(p, -m) + std::pow(q, -m), -1.0 / m); }
 
 }  // namespace
 

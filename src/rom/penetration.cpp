@@ -1,5 +1,7 @@
 #include "rom/penetration.h"
 
+#include "rom/smooth_min.h"
+
 #include <algorithm>
 #include <cmath>
 #include <gsl/gsl_integration.h>
@@ -47,7 +49,7 @@ PenetrationForces PenetrationAt(const Scene& s, double z) {
   double q_cav = ConeResistance(cone, st_cone);
   double q_w = s.rom.cone_wedge_factor * st_cone.sigma_v;
   double m = s.rom.wedge_sharpness;
-  f.q_c = std::pow(std::pow(q_cav, -m) + std::pow(q_w, -m), -1.0 / m);
+  f.q_c = SmoothMin(q_cav, q_w, m);
   f.F_cone = f.q_c * g.A_cone;
   // friction on tip cylinder and neck (same radius), under the stress the cone leaves
   f.F_tip = Integrate(d.shaft_bot, d.tip_bot, n, [&](double zz) {
