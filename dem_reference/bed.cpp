@@ -8,6 +8,50 @@
 #include "dem_reference/contact.h"
 
 namespace burrow::dem {
+namespace {
+
+// random sequential insertion: a coarse grid (cell edge h >= the largest diameter) of the
+// particles placed so far in the cylinder of radius Rc and height H, for the overlap checks
+class InsertionGrid {
+ public:
+  InsertionGrid(double Rc, double H, double h)
+      : Rc_(Rc), h_(h), nxy_(int(2.0 * Rc / h) + 1), nz_(int(H / h) + 1), cells_(size_t(nxy_) * nxy_ * nz_) {}
+
+  // true when a sphere of radius r at (x, y, z) overlaps no placed particle of s
+  bool Free(const DemState& s, double x, double y, double z, double r) const {
+    int c[3];
+    Cell(x, y, z, c);
+    for (int a = std::max(0, c[0] - 1); a <= std::min(nxy_ - 1, c[0] + 1); ++a)
+      for (int b = std::max(0, c[1] - 1); b <= std::min(nxy_ - 1, c[1] + 1); ++b)
+        for (int d = std::max(0, c[2] - 1); d <= std::min(nz_ - 1, c[2] + 1); ++d)
+          for (int j : cells_[Index(a, b, d)]) {
+            double dx = s.x[j] - x, dy = s.y[j] - y, dz = s.z[j] - z, rr = s.radius[j] + r;
+            if (dx * dx + dy * dy + dz * dz < rr * rr) return false;
+          }
+    return true;
+  }
+
+  // records particle i placed at (x, y, z)
+  void Add(int i, double x, double y, double z) {
+    int c[3];
+    Cell(x, y, z, c);
+    cells_[Index(c[0], c[1], c[2])].push_back(i);
+  }
+
+ private:
+  void Cell(double x, double y, double z, int* c) const {
+    c[0] = std::clamp(int((x + Rc_) / h_), 0, nxy_ - 1);
+    c[1] = std::clamp(int((y + Rc_) / h_), 0, nxy_ - 1);
+    c[2] = std::clamp(int(z / h_), 0, nz_ - 1);
+  }
+  size_t Index(int a, int b, int d) const { return (size_t(d) * nxy_ + b) * nxy_ + a; }
+
+  double Rc_, h_;
+  int nxy_, nz_;
+  std::vector<std::vector<int>> cells_;
+};
+
+}  // namespace
 
 DemState InsertColumn(const DemModel& model, const BedSpec& bed) {
   if (bed.n_particles <= 0) throw InputError("bed.n_particles = " + std::to_string(bed.n_particles) + ": must be > 0");
@@ -27,15 +71,7 @@ DemState InsertColumn(const DemModel& model, const BedSpec& bed) {
   std::sort(radii.begin(), radii.end(), std::greater<double>());  // large first: fewer rejections
   const double Rc = bed.chamber_radius;
   const double H = volume / (bed.insertion_fraction * M_PI * Rc * Rc) + 2.0 * r1;
-  // a coarse grid of already placed particles for the overlap checks
-  const double h = 2.0 * r1;
-  const int nxy = int(2.0 * Rc / h) + 1, nz = int(H / h) + 1;
-  std::vector<std::vector<int>> grid(size_t(nxy) * nxy * nz);
-  auto cell = [&](double x, double y, double z, int* c) {
-    c[0] = std::clamp(int((x + Rc) / h), 0, nxy - 1);
-    c[1] = std::clamp(int((y + Rc) / h), 0, nxy - 1);
-    c[2] = std::clamp(int(z / h), 0, nz - 1);
-  };
+  InsertionGrid grid(Rc, H, 2.0 * r1);
   DemState s;
   for (double r : radii) {
     bool placed = false;
@@ -43,21 +79,8 @@ DemState InsertColumn(const DemModel& model, const BedSpec& bed) {
       // uniform in the disc of radius Rc - r, uniform in [r, H - r]
       double rho = (Rc - r) * std::sqrt(U(rng)), phi = 2.0 * M_PI * U(rng);
       double x = rho * std::cos(phi), y = rho * std::sin(phi), z = r + (H - 2.0 * r) * U(rng);
-      int c[3];
-      cell(x, y, z, c);
-      bool free = true;
-      for (int a = std::max(0, c[0] - 1); free && a <= std::min(nxy - 1, c[0] + 1); ++a)
-        for (int b = std::max(0, c[1] - 1); free && b <= std::min(nxy - 1, c[1] + 1); ++b)
-          for (int d = std::max(0, c[2] - 1); free && d <= std::min(nz - 1, c[2] + 1); ++d)
-            for (int j : grid[(size_t(d) * nxy + b) * nxy + a]) {
-              double dx = s.x[j] - x, dy = s.y[j] - y, dz = s.z[j] - z, rr = s.radius[j] + r;
-              if (dx * dx + dy * dy + dz * dz < rr * rr) {
-                free = false;
-                break;
-              }
-            }
-      if (!free) continue;
-      grid[(size_t(c[2]) * nxy + c[1]) * nxy + c[0]].push_back(s.size());
+      if (!grid.Free(s, x, y, z, r)) continue;
+      grid.Add(s.size(), x, y, z);
       AddParticle(model, s, x, y, z, r);
       placed = true;
     }
@@ -200,15 +223,7 @@ DemState InsertZones(const DemModel& model, const std::vector<PrmZone>& zones, d
     volume += z.count * MeanSphereVolume(z.d_min, z.d_max);
   }
   const double H = volume / (fraction * M_PI * Rc * Rc) + 4.0 * r1;
-  // a grid of already placed particles for the overlap checks (cell edge = largest diameter)
-  const double h = 2.0 * r1;
-  const int nxy = int(2.0 * Rc / h) + 1, nz = int(H / h) + 1;
-  std::vector<std::vector<int>> grid(size_t(nxy) * nxy * nz);
-  auto cell = [&](double x, double y, double z, int* c) {
-    c[0] = std::clamp(int((x + Rc) / h), 0, nxy - 1);
-    c[1] = std::clamp(int((y + Rc) / h), 0, nxy - 1);
-    c[2] = std::clamp(int(z / h), 0, nz - 1);
-  };
+  InsertionGrid grid(Rc, H, 2.0 * r1);  // cell edge = the largest diameter
   DemState s;
   if (zone_of_id) zone_of_id->clear();
   // outermost zone first (coarse grains), large grains first within a zone: fewer rejections
@@ -225,21 +240,8 @@ DemState InsertZones(const DemModel& model, const std::vector<PrmZone>& zones, d
         // uniform over the annulus area, uniform in height
         double rho = std::sqrt(a * a + (b * b - a * a) * U(rng)), phi = 2.0 * M_PI * U(rng);
         double x = rho * std::cos(phi), y = rho * std::sin(phi), z = r + (H - 2.0 * r) * U(rng);
-        int c[3];
-        cell(x, y, z, c);
-        bool free = true;
-        for (int ia = std::max(0, c[0] - 1); free && ia <= std::min(nxy - 1, c[0] + 1); ++ia)
-          for (int ib = std::max(0, c[1] - 1); free && ib <= std::min(nxy - 1, c[1] + 1); ++ib)
-            for (int id = std::max(0, c[2] - 1); free && id <= std::min(nz - 1, c[2] + 1); ++id)
-              for (int j : grid[(size_t(id) * nxy + ib) * nxy + ia]) {
-                double dx = s.x[j] - x, dy = s.y[j] - y, dz = s.z[j] - z, rr = s.radius[j] + r;
-                if (dx * dx + dy * dy + dz * dz < rr * rr) {
-                  free = false;
-                  break;
-                }
-              }
-        if (!free) continue;
-        grid[(size_t(c[2]) * nxy + c[1]) * nxy + c[0]].push_back(s.size());
+        if (!grid.Free(s, x, y, z, r)) continue;
+        grid.Add(s.size(), x, y, z);
         AddParticle(model, s, x, y, z, r);
         if (zone_of_id) zone_of_id->push_back(k);
         placed = true;

@@ -602,9 +602,10 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
               b[4] = f.fx * pc.vx + f.fy * pc.vy + f.fz * pc.vz;
             }
           }
-          if (probe_hist && kick)
+          // contacts that opened this step: their history restarts from zero
+          if (const unsigned opened = was & ~hit; probe_hist && kick && opened)
             for (int p = 0; p < n_parts; ++p)
-              if ((was >> p & 1u) && !(hit >> p & 1u)) {
+              if (opened >> p & 1u) {
                 size_t h = size_t(p) * N + i;
                 psx[h] = psy[h] = psz[h] = 0.0;
               }

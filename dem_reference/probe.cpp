@@ -67,11 +67,17 @@ void ValidateProbe(const ProbeDimensions& d, const ProbePose& p) {
 }
 
 std::vector<ProbePart> MakeProbeParts(const ProbeDimensions& d, const ProbePose& p, const ProbeRates& v) {
+  std::vector<ProbePart> parts;
+  MakeProbeParts(d, p, v, parts);
+  return parts;
+}
+
+void MakeProbeParts(const ProbeDimensions& d, const ProbePose& p, const ProbeRates& v, std::vector<ProbePart>& parts) {
   ValidateProbe(d, p);
   const double h_cone = d.cone_radius / std::tan(0.5 * d.cone_angle * kPi / 180.0);
   const double z_base = p.z_cone_point + h_cone, tip_top = z_base + d.tip_length;
   const double R_S = d.shaft_radius + p.u_S, R_T = d.cone_radius + p.u_T;
-  std::vector<ProbePart> parts;
+  parts.clear();
 
   ProbePart shaft = Box(ProbePartKind::Shaft, R_S, p.z_shaft_bottom, p.z_shaft_bottom + d.shaft_length);
   shaft.vz = v.v_shaft;
@@ -103,7 +109,6 @@ std::vector<ProbePart> MakeProbeParts(const ProbeDimensions& d, const ProbePose&
     part.axis_x += p.axis_x, part.axis_y += p.axis_y;
     Bound(part);
   }
-  return parts;
 }
 
 bool SpherePartContact(const ProbePart& part, double x, double y, double z, double r, PartContact& out) {

@@ -74,6 +74,8 @@ void ValidateProbe(const ProbeDimensions& d, const ProbePose& p);
 /// moves with the tip; only the cone moves laterally (the oscillation), the other parts stay on
 /// the probe's axis.
 std::vector<ProbePart> MakeProbeParts(const ProbeDimensions& d, const ProbePose& p, const ProbeRates& v);
+/// The same into `parts` (cleared first; its capacity is kept: no allocation in a step loop).
+void MakeProbeParts(const ProbeDimensions& d, const ProbePose& p, const ProbeRates& v, std::vector<ProbePart>& parts);
 
 /// A sphere's contact with a part.
 struct PartContact {

@@ -50,10 +50,10 @@ const std::vector<ProbePart>& ProbeController::PartsAt(double t) {
   pose_.x_cone += rates_.v_x * h;
   ProbeRates now = rates_;
   now.v_S = v_S_, now.v_T = v_T_;
-  std::vector<ProbePart> parts = MakeProbeParts(dims_, pose_, now);
+  const size_t slots = parts_.size();
+  MakeProbeParts(dims_, pose_, now, parts_);  // in place: no allocation in the step loop
   // the slots stay fixed: a neck appearing or vanishing would shift them (and their histories)
-  BURROW_ASSERT(parts.size() == parts_.size(), "ProbeController: the set of parts changed (neck length crossed 0)");
-  parts_ = std::move(parts);
+  BURROW_ASSERT(parts_.size() == slots, "ProbeController: the set of parts changed (neck length crossed 0)");
   return parts_;
 }
 
