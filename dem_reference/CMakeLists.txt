@@ -8,6 +8,7 @@ add_library(burrow_dem
   probe.cpp
   stl.cpp
   probe_run.cpp
+  dem_cycle.cpp
   bed_prepare.cpp
   bed_io.cpp
 )

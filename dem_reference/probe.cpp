@@ -66,6 +66,16 @@ void ValidateProbe(const ProbeDimensions& d, const ProbePose& p) {
           "must be at or above the tip anchor's top " + FormatValue(tip_top) + " m (the neck cannot be shorter than 0)");
 }
 
+ProbeDimensions DimensionsOf(const ProbeSpec& p) {
+  ProbeDimensions d;
+  d.shaft_radius = 0.5 * p.shaft_diameter, d.cone_radius = 0.5 * p.cone_diameter;
+  d.shaft_length = p.shaft_length, d.neck_length = p.neck_length, d.tip_length = p.tip_length;
+  d.cone_angle = p.cone_angle * 180.0 / kPi;
+  return d;
+}
+
+double ConeHeight(const ProbeDimensions& d) { return d.cone_radius / std::tan(0.5 * d.cone_angle * kPi / 180.0); }
+
 std::vector<ProbePart> MakeProbeParts(const ProbeDimensions& d, const ProbePose& p, const ProbeRates& v) {
   std::vector<ProbePart> parts;
   MakeProbeParts(d, p, v, parts);

@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "common/scene.h"
+
 namespace burrow::dem {
 
 enum class ProbePartKind { Shaft, Neck, Tip, Cone };
@@ -66,6 +68,13 @@ struct ProbeRates {
   double v_T = 0.0;       ///< [m/s] d u_T / dt
   double v_x = 0.0;       ///< [m/s] d x_cone / dt
 };
+
+/// The dimensions of a scene's probe (probe.*; the scene holds the cone angle in radians, the
+/// parts take degrees).
+ProbeDimensions DimensionsOf(const ProbeSpec& p);
+
+/// [m] height of the cone (cone point to base).
+double ConeHeight(const ProbeDimensions& d);
 
 /// Throws InputError when the dimensions or the pose are impossible (names the field).
 void ValidateProbe(const ProbeDimensions& d, const ProbePose& p);

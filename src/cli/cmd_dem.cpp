@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/cycle_report.h"
 #include "cli/plot.h"
 #include "common/error.h"
 #include "common/output.h"
@@ -25,6 +26,7 @@
 #include "common/text.h"
 #include "dem_reference/bed_io.h"
 #include "dem_reference/bed_prepare.h"
+#include "dem_reference/dem_cycle.h"
 #include "dem_reference/probe_run.h"
 
 namespace burrow::cli {
@@ -40,7 +42,7 @@ struct DemArgs {
   std::vector<std::string> sets, params;
   int threads = -1;
   bool resume = false, no_cache = false, no_plots = false;
-  std::string stage = "bed";  // the last stage to run: bed, ip
+  std::string stage = "bed";  // the last stage to run: bed, ip, cycle
 };
 
 // everything the stages share
@@ -56,8 +58,15 @@ struct DemContext {
   BedMeasurement meas;
   nlohmann::json summary;
   std::string status = "ok";
+  std::string cycle_status;  // the cycle's own status ("ok", "anchor_slip", ...) when it ran
   std::string report;  // the stdout table
   double wall_time = 0.0;
+  // the installed probe (after the ip stage): where it is, its model and the IP's forces
+  ProbeDimensions dims;
+  ProbePose pose;
+  std::unique_ptr<DemModel> probe_model;
+  IpResult ip;
+  std::int64_t probe_steps = 0;  // [steps] after the bed
 };
 
 std::string CacheDir(const DemArgs& a) {
@@ -300,6 +309,44 @@ bool BedStage(DemContext& c) {
 // at ip.velocity from 1 mm above the settled bed's surface until its cone point is ip.depth below
 // it (depths from the bed's mean surface height). Q_T: the grains' vertical force on the cone and the tip cylinder (and the neck); Q_S: on the
 // shaft (its side and its bottom shoulder). The probe's friction is probe.friction (mu_p).
+// the closed probe with its cone point at height z [m]
+ProbePose ClosedPose(const ProbeDimensions& d, double z) {
+  ProbePose pose;
+  pose.z_cone_point = z;
+  pose.z_shaft_bottom = z + ConeHeight(d) + d.tip_length + d.neck_length;
+  return pose;
+}
+
+// wished-in-place installation (dem.probe_install = "wished_in_place"): no IP
+bool WishedInPlaceStage(DemContext& c, double z_end) {
+  const Scene& sc = c.loaded.scene;
+  auto t0 = std::chrono::steady_clock::now();
+  DemWorkspace ws;
+  const int before = c.bed.state.size();
+  c.pose = ClosedPose(c.dims, z_end);
+  std::fprintf(stderr, "  wished in place: settling the bed around the probe ...\n");
+  WishedInPlace w = InstallProbeInPlace(*c.probe_model, c.bed.state, ws, c.dims, c.pose, sc.dem.settle_ke_ratio,
+                                        sc.dem.settle_max_steps, c.threads);
+  c.probe_steps += w.steps;
+  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.wall_time += wall;
+  c.ip = IpResult{sc.ip.depth, 0.0, 0.0};
+  c.summary["install"] = {{"method", "wished_in_place"}, {"removed_grains", w.removed}, {"grains_before", before},
+                          {"settle_steps", w.steps}, {"ke_ratio", w.ke_ratio}, {"settled", w.settled},
+                          {"wall_time_s", wall}, {"depth", sc.ip.depth}};
+  std::ostringstream rep;
+  rep << "\nProbe wished in place at " << FormatValue(sc.ip.depth) << " m: " << w.removed << " of " << before
+      << " grains removed, settled in " << w.steps << " steps (" << Fmt("%.1f", wall) << " s), KE ratio "
+      << Fmt("%.3g", w.ke_ratio) << (w.settled ? "" : " (not settled: dem.settle_max_steps reached)") << "\n";
+  c.report += rep.str();
+  if (w.status != "ok") {
+    c.status = "dem_failure";
+    c.summary["message"] = "wished-in-place settling stopped: " + w.status;
+    return false;
+  }
+  return true;
+}
+
 bool IpStage(DemContext& c) {
   const Scene& sc = c.loaded.scene;
   const DemArgs& a = c.args;
@@ -307,22 +354,19 @@ bool IpStage(DemContext& c) {
   DemSpec spec = PhaseModel(c.setup, 2).spec;
   spec.probe = spec.wall;
   spec.probe.friction = sc.probe.friction;
-  DemModel model = BuildDemModel(spec);
+  c.probe_model = std::make_unique<DemModel>(BuildDemModel(spec));
+  const DemModel& model = *c.probe_model;
   DemState& st = c.bed.state;
   // the bed's surface: its mean height (solid volume / ((1 - n) area)), not the highest grain
   const double surface = c.meas.surface_height;
-  ProbeDimensions d;
-  d.shaft_radius = 0.5 * sc.probe.shaft_diameter, d.cone_radius = 0.5 * sc.probe.cone_diameter;
-  d.shaft_length = sc.probe.shaft_length, d.neck_length = sc.probe.neck_length;
-  d.tip_length = sc.probe.tip_length, d.cone_angle = sc.probe.cone_angle;
+  c.dims = DimensionsOf(sc.probe);
+  const ProbeDimensions& d = c.dims;
   const double z_start = surface + 1e-3, z_end = surface - sc.ip.depth;
   if (z_end < 2.0 * spec.r_max)
     throw InputError("ip.depth = " + FormatValue(sc.ip.depth) + " m: the settled bed is only " + FormatValue(surface) +
                      " m deep (dem.chamber_scale x chamber.height); the cone point must stay two grains above the floor");
-  const double h_cone = d.cone_radius / std::tan(0.5 * d.cone_angle * M_PI / 180.0);
-  ProbePose pose;
-  pose.z_cone_point = z_start;
-  pose.z_shaft_bottom = z_start + h_cone + d.tip_length + d.neck_length;
+  if (sc.dem.probe_install == "wished_in_place" && a.stage != "ip") return WishedInPlaceStage(c, z_end);
+  ProbePose pose = ClosedPose(d, z_start);
   ProbeRates rates;
   rates.v_cone = rates.v_shaft = -sc.ip.velocity;
   ProbeController probe(d, pose, rates, st.time);
@@ -346,6 +390,7 @@ bool IpStage(DemContext& c) {
     if (r.status != DemStatus::kOk || g_dem_stop) break;
   }
   std::fprintf(stderr, "\n");
+  c.probe_steps += steps;
   const bool reached = probe.pose().z_cone_point <= z_end + 1e-12;
   if (g_dem_stop && !reached) {
     c.status = "interrupted";
@@ -376,6 +421,9 @@ bool IpStage(DemContext& c) {
   QS_max = std::max(QS_max, QS_end);
   double W = 0.0;
   for (double w : probe.work()) W += w;
+  c.pose = probe.pose();
+  c.ip = IpResult{surface - probe.pose().z_cone_point, QT_end, QS_max};
+  c.summary["install"] = {{"method", "ip"}};
   c.summary["ip"] = {{"depth", surface - probe.pose().z_cone_point}, {"Q_T_end", QT_end}, {"Q_S_max", QS_max},
                      {"work", W}, {"steps", steps}, {"surface_height", surface}};
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -401,6 +449,148 @@ bool IpStage(DemContext& c) {
   return c.status == "ok" || c.status == "porosity_off_target";
 }
 
+// ---- stage: cycle (the six stages, dem_reference/dem_cycle.h) ------------------------------------
+// The constant-velocity expansion for F_S,r,peak runs on a copy of the installed state; then the
+// stage machine runs the cycle on the state itself. Outputs: summary.json (the summary of
+// docs/summary.md with engine "dem"), timeseries.csv (burrow run's columns), peak_test.csv,
+// figures like the study's Fig. 4 and Fig. 7.
+bool CycleStage(DemContext& c) {
+  const Scene& sc = c.loaded.scene;
+  const DemArgs& a = c.args;
+  auto t0 = std::chrono::steady_clock::now();
+  const DemModel& model = *c.probe_model;
+  DemState& st = c.bed.state;
+  const double surface = c.meas.surface_height;
+  DemWorkspace ws;
+
+  // F_S,r,peak: constant radial velocity cycle.peak_velocity to ER_S = dem.peak_expansion
+  std::fprintf(stderr, "  cycle: constant-velocity shaft expansion for F_S,r,peak ...\n");
+  DemState copy = st;
+  ShaftPeakTest peak = RunShaftPeakTest(model, copy, ws, c.dims, c.pose, sc.cycle.peak_velocity,
+                                        sc.dem.peak_expansion, sc.dem.load_filter_time, c.threads);
+  c.probe_steps += peak.steps;
+  std::ostringstream pcsv;
+  pcsv << "ER_S,F_S_r_N\n";
+  for (size_t i = 0; i < peak.ER.size(); ++i) pcsv << FormatValue(peak.ER[i]) << ',' << FormatValue(peak.F_S_r[i]) << '\n';
+  WriteFileAtomic(a.out + "/peak_test.csv", pcsv.str());
+  c.summary["peak_test"] = {{"F_S_r_peak", peak.F_peak}, {"ER_at_peak", peak.ER_at_peak},
+                            {"velocity", sc.cycle.peak_velocity}, {"ER_end", sc.dem.peak_expansion},
+                            {"steps", peak.steps}, {"status", peak.status}, {"ER_reached", peak.ER_end}};
+  if (peak.status == "overlap_limit")
+    c.report += "\nwarning: the constant-velocity expansion reached the overlap limit at ER_S " + Fmt("%.3f", peak.ER_end) +
+                " before its force was steady; F_S,r,peak is the largest force before it\n";
+  else if (peak.status != "ok") {
+    c.status = "dem_failure";
+    c.summary["message"] = "constant-velocity shaft expansion stopped: " + peak.status;
+    return false;
+  }
+
+  DemCycleSetup cs;
+  cs.dims = c.dims, cs.pose0 = c.pose, cs.pose0.x_cone = 0.0;
+  cs.cycle = sc.cycle;
+  cs.probe_friction = sc.probe.friction, cs.soil_friction = sc.soil.friction;
+  cs.shaft_mass = sc.probe.density * M_PI * c.dims.shaft_radius * c.dims.shaft_radius * c.dims.shaft_length;
+  cs.tip_mass = sc.probe.density * M_PI * c.dims.cone_radius * c.dims.cone_radius * c.dims.tip_length;
+  cs.servo_damping = sc.dem.servo_damping;
+  cs.filter_time = sc.dem.load_filter_time;
+  cs.F_S_r_peak = peak.F_peak;
+  cs.Q_S_max_ip = c.ip.Q_S_max;
+  cs.max_stage_time = sc.dem.max_stage_time;
+  cs.record_every = sc.dem.record_every;
+  DemCycleMachine m(cs, surface, st.time);
+  DemRunOptions o;
+  o.threads = c.threads;
+  o.probe = &m;
+  o.n_steps = 2000;
+  st.forces_valid = false;
+  st.contacts.valid = false;
+  std::int64_t steps = 0;
+  const double t_cycle0 = st.time;
+  DemSummary r;
+  while (!m.finished()) {
+    r = DemAdvance(model, st, ws, o);
+    steps += r.steps;
+    const ProbePose& p = m.probe().pose();
+    std::fprintf(stderr, "\r  cycle: %-3s inc %2d  t %.4f s  ER_S %.3f  ER_T %.3f  tip %.2f cm  %lld steps   ",
+                 StageName(m.stage()), m.increment(), st.time - t_cycle0,
+                 p.u_S / c.dims.shaft_radius, p.u_T / c.dims.cone_radius, 100 * m.tip_advance(), (long long)steps);
+    if ((r.status != DemStatus::kOk && r.status != DemStatus::kStoppedByObserver) || g_dem_stop) break;
+  }
+  std::fprintf(stderr, "\n");
+  c.probe_steps += steps;
+  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.wall_time += wall;
+
+  RunSummary out;
+  out.engine = "dem";
+  out.gravity = sc.gravity;
+  out.status = m.status(), out.message = m.message();
+  if (!m.finished()) {
+    out.status = g_dem_stop ? "interrupted" : "dem_failure";
+    out.message = g_dem_stop ? "interrupted (SIGINT/SIGTERM) in " + std::string(StageName(m.stage()))
+                             : "the DEM stopped in " + std::string(StageName(m.stage())) + ": " + r.BriefReport();
+  }
+  out.ip = c.ip;
+  out.F_S_r_peak = peak.F_peak, out.F_S_r_target = m.F_S_r_target(), out.F_Tcyl_r_target = m.F_Tcyl_r_target();
+  out.stages = m.stages();
+  out.cycles_completed = m.finished() && m.status() == "ok" ? 1 : 0;
+  out.advance_per_cycle = out.cycles_completed ? m.shaft_advance() : 0.0;
+  out.depth_reached = surface - m.probe().pose().z_cone_point;
+  out.work = m.works();
+  out.energy_per_m = m.shaft_advance() > 0 ? out.work.total() / m.shaft_advance() : 0.0;
+  out.solver.wall_time_s = wall;
+  out.solver.steps = steps;
+  nlohmann::json j = ToJson(out);
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "ip" && c.summary.contains("ip")) {
+      for (auto jt = it.value().begin(); jt != it.value().end(); ++jt) c.summary["ip"][jt.key()] = jt.value();
+    } else if (it.key() != "solver") {
+      c.summary[it.key()] = it.value();
+    }
+  }
+  c.summary["cycle_solver"] = {{"wall_time_s", wall}, {"steps", steps}, {"time_step", model.dt},
+                               {"simulated_time", st.time - t_cycle0}};
+  if (out.status == "dem_failure") c.status = "dem_failure";
+  else if (out.status == "interrupted") c.status = "interrupted";
+  else if (c.status == "ok" || c.status == "porosity_off_target") c.cycle_status = out.status;
+
+  std::ostringstream ts;
+  ts << kTimeSeriesHeader;
+  for (const auto& x : m.samples())
+    ts << FormatValue(x.t) << ",1," << StageName(x.stage) << ',' << FormatValue(x.ER_S) << ',' << FormatValue(x.ER_T)
+       << ',' << FormatValue(x.v_S) << ',' << FormatValue(x.v_T) << ',' << FormatValue(x.z_tip) << ','
+       << FormatValue(x.z_shaft) << ',' << FormatValue(x.F_S_r) << ',' << FormatValue(x.F_Tcyl_r) << ','
+       << FormatValue(x.Q_T) << ',' << FormatValue(x.Q_S) << ',' << FormatValue(x.F_x) << ',' << FormatValue(x.W_tot)
+       << '\n';
+  if (sc.dem.record_every > 0) WriteFileAtomic(a.out + "/timeseries.csv", ts.str());
+  std::ostringstream rep;
+  rep << "\nBurrowing cycle (DEM, " << st.size() << " grains, dt " << Fmt("%.3g", model.dt) << " s, " << steps
+      << " steps, " << Fmt("%.1f", wall) << " s wall)\n"
+      << StageTable(out) << "\n" << WorksText(out)
+      << "F_S,r,peak = " << Fmt("%.4g", out.F_S_r_peak) << " N (constant " << FormatValue(sc.cycle.peak_velocity)
+      << " m/s to ER_S " << FormatValue(sc.dem.peak_expansion) << "), F_S,r,target = " << Fmt("%.4g", out.F_S_r_target)
+      << " N, F_Tcyl,r,target = " << Fmt("%.4g", out.F_Tcyl_r_target) << " N\n"
+      << "advance " << Fmt("%.3f", 100 * m.shaft_advance()) << " cm, status " << out.status
+      << (out.message.empty() ? "" : " (" + out.message + ")") << "\n";
+  c.report += rep.str();
+  if (!a.no_plots) {
+    std::string why;
+    const std::string N = FormatValue(sc.gravity.N);
+    bool ok = Plot(a.out, {"peak_test", "Constant-velocity shaft expansion (DEM, cf. Fig. 7), N = " + N, "ER_S [-]",
+                           "F_S,r [N]", {{"F_S,r", "peak_test.csv", "1:2", "lines"}}}, &why);
+    if (ok && sc.dem.record_every > 0)
+      ok = Plot(a.out, {"forces", "Characteristic forces (DEM, cf. Fig. 4a), N = " + N, "t [s]", "force [N]",
+                        {{"F_S,r", "timeseries.csv", "1:10"}, {"F_Tcyl,r", "timeseries.csv", "1:11"},
+                         {"Q_T", "timeseries.csv", "1:12"}}}, &why) &&
+           Plot(a.out, {"displacements", "Tip and shaft depth (DEM, cf. Fig. 4b)", "t [s]", "depth [m]",
+                        {{"cone point", "timeseries.csv", "1:8"}, {"shaft bottom", "timeseries.csv", "1:9"}}}, &why) &&
+           Plot(a.out, {"expansion", "Expansion ratios (DEM, cf. Fig. 4c)", "t [s]", "ER [-]",
+                        {{"ER_S", "timeseries.csv", "1:4"}, {"ER_T", "timeseries.csv", "1:5"}}}, &why);
+    if (!ok) std::fprintf(stderr, "burrow: warning: figures skipped: %s\n", why.c_str());
+  }
+  return out.status == "ok";
+}
+
 struct Stage {
   const char* name;
   std::function<bool(DemContext&)> run;
@@ -408,7 +598,7 @@ struct Stage {
 
 // the stages in order; the probe (IP) and the cycle follow the bed in later issues
 const std::vector<Stage>& Stages() {
-  static const std::vector<Stage> stages = {{"bed", BedStage}, {"ip", IpStage}};
+  static const std::vector<Stage> stages = {{"bed", BedStage}, {"ip", IpStage}, {"cycle", CycleStage}};
   return stages;
 }
 
@@ -435,8 +625,8 @@ void AddDemCommand(CLI::App& app) {
   cmd->add_flag("--no-cache", a->no_cache, "neither read nor write the bed cache");
   cmd->add_flag("--no-plots", a->no_plots, "do not render figures");
   cmd->add_option("--stage", a->stage, "last stage to run: bed (prepare and report the bed), ip (then the "
-                                       "initial penetration to ip.depth)")
-      ->check(CLI::IsMember({"bed", "ip"}));
+                                       "initial penetration to ip.depth, or the probe wished in place), cycle (then one burrowing cycle)")
+      ->check(CLI::IsMember({"bed", "ip", "cycle"}));
   cmd->callback([a]() {
     // everything that can be wrong with the input is checked before anything is written
     DemContext c{*a, LoadSceneWithParams(a->scene, a->params, a->sets), {}};
@@ -444,7 +634,7 @@ void AddDemCommand(CLI::App& app) {
     c.threads = a->threads >= 0 ? a->threads : c.loaded.scene.dem.threads;
     c.quiet = a->json == "-";
     if (!a->no_cache) c.cache_file = CacheDir(*a) + "/" + KeyHex(c.setup.key) + ".bed";
-    if (a->stage == "ip" && c.loaded.scene.ip.depth > 0.9 * c.setup.bed_height)
+    if (a->stage != "bed" && c.loaded.scene.ip.depth > 0.9 * c.setup.bed_height)
       throw InputError("ip.depth = " + FormatValue(c.loaded.scene.ip.depth) + " m: the DEM bed is " +
                        FormatValue(c.setup.bed_height) + " m high (dem.chamber_scale x chamber.height); "
                        "use ip.depth <= 0.9 x the bed height");
@@ -465,14 +655,17 @@ void AddDemCommand(CLI::App& app) {
       done.push_back(st.name);
       if (!go_on || a->stage == st.name) break;
     }
-    c.summary["status"] = c.status;
+    // a cycle that ran to a criterion-based end reports its own status ("ok", "anchor_slip", ...)
+    c.summary["status"] = c.cycle_status.empty() || c.status != "ok" ? c.status : c.cycle_status;
     c.summary["solver"] = {{"wall_time_s", c.wall_time},
                            {"threads", c.threads},
                            {"stages_run", done},
                            {"particles", c.bed.state.size()},
-                           {"steps", c.bed.steps[0] + c.bed.steps[1]}};
+                           {"steps", c.bed.steps[0] + c.bed.steps[1]},
+                           {"probe_steps", c.probe_steps}};
     WriteFileAtomic(a->out + "/scene.toml", SceneToToml(c.loaded));
     WriteFileAtomic(a->out + "/bed_report.json", c.summary.dump(2) + "\n");
+    if (!c.cycle_status.empty()) WriteFileAtomic(a->out + "/summary.json", c.summary.dump(2) + "\n");
     if (!a->json.empty()) WriteJson(c.summary, a->json);
     if (c.quiet) std::fputs(c.report.c_str(), stderr);
     else std::fputs(c.report.c_str(), stdout);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/cycle_report.h"
 #include "cli/plot.h"
 #include "common/error.h"
 #include "common/output.h"
@@ -105,35 +106,6 @@ std::string IpCsv(const std::vector<rom::PenetrationForces>& curve, double N) {
         << FormatValue(f.F_bot) << ',' << FormatValue(f.q_c) << ',' << FormatValue(f.Q_T() / N) << ','
         << FormatValue(f.Q_S() / N) << '\n';
   return csv.str();
-}
-
-std::string StageTable(const RunSummary& r) {
-  std::ostringstream t;
-  char line[512];
-  std::snprintf(line, sizeof line, "%-5s %-4s %-5s %9s %9s %9s %7s %7s %10s %10s %10s %10s\n", "cycle", "stage",
-                "end", "t_end[s]", "dt [s]", "tip[cm]", "ER_S", "ER_T", "F_S,r[N]", "F_Tcyl[N]", "v_S,r[m/s]",
-                "work [J]");
-  t << line;
-  for (const auto& s : r.stages) {
-    std::snprintf(line, sizeof line, "%-5d %-4s %-5s %9.4f %9.4f %9.3f %7.4f %7.4f %10.4g %10.4g %10.4g %10.4g\n",
-                  s.cycle, StageName(s.stage), s.end.c_str(), s.t_end, s.t_end - s.t_start, 100 * s.tip_advance,
-                  s.ER_S_end, s.ER_T_end, s.F_S_r_end, s.F_Tcyl_r_end, s.v_S_r_mean, s.work);
-    t << line;
-  }
-  return t.str();
-}
-
-std::string WorksText(const RunSummary& r) {
-  const Works& w = r.work;
-  double tot = w.total();
-  auto pct = [&](double x) { return tot > 0 ? 100.0 * x / tot : 0.0; };
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "works [J]: W_SE %.4g (%.1f%%)  W_TP %.4g (%.1f%%)  W_TO %.4g (%.1f%%)  W_TAE %.4g (%.1f%%)\n"
-                "           W_SC %.4g (%.1f%%)  W_SR %.4g (%.1f%%)  W_TAC %.4g (%.1f%%)  W_tot %.4g\n",
-                w.W_SE, pct(w.W_SE), w.W_TP, pct(w.W_TP), w.W_TO, pct(w.W_TO), w.W_TAE, pct(w.W_TAE), w.W_SC,
-                pct(w.W_SC), w.W_SR, pct(w.W_SR), w.W_TAC, pct(w.W_TAC), tot);
-  return buf;
 }
 
 }  // namespace
@@ -239,7 +211,7 @@ void AddRunCommand(CLI::App& app) {
       rom::CycleRecorder rec;
       if (!args->out.empty()) {
         opt.record_interval = args->record_interval;
-        ts << "t_s,cycle,stage,ER_S,ER_T,v_S_m_s,v_T_m_s,z_tip_m,z_shaft_m,F_S_r_N,F_Tcyl_r_N,Q_T_N,Q_S_N,F_x_N,W_tot_J\n";
+        ts << kTimeSeriesHeader;
         rec = [&ts](const rom::CycleSample& x) {
           ts << FormatValue(x.t) << ',' << x.cycle << ',' << StageName(x.stage) << ',' << FormatValue(x.ER_S) << ','
              << FormatValue(x.ER_T) << ',' << FormatValue(x.v_S) << ',' << FormatValue(x.v_T) << ','

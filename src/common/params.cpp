@@ -269,6 +269,24 @@ std::vector<ParamDef> BuildTable() {
                        INT(dem.checkpoint_every)), "steps"),
       WithUnit(Integer("dem.vtk_every", 0, 0, 2e9, "VTK particle snapshot interval (0: only the final bed)",
                        INT(dem.vtk_every)), "steps"),
+      Choice("dem.probe_install", {"ip", "wished_in_place"}, "ip",
+             "how the probe gets to ip.depth before the cycle: pushed (the initial penetration) or wished in place "
+             "(grains overlapping the closed probe removed, the bed settled around it; skips the IP)",
+             TEXT(dem.probe_install)),
+      Real("dem.peak_expansion", "-", 1.0, 0.25, 0.0, true, 5.0, false,
+           "ER_S at which the constant-velocity expansion that gives F_S,r,peak stops", REAL(dem.peak_expansion)),
+      Real("dem.load_filter_time", "s", 1.0, 0.002, 0.0, false, 10.0, false,
+           "time constant of the low-pass filter of the measured loads that the criteria C1-C10 test (0: none)",
+           REAL(dem.load_filter_time)),
+      Real("dem.servo_damping", "N s/m", 1.0, 0.0, 0.0, false, 1e9, false,
+           "viscous damping of the anchors' force-controlled actuators (Newton's second law on the wall)",
+           REAL(dem.servo_damping)),
+      Real("dem.max_stage_time", "s", 1.0, 5.0, 0.0, true, 1e4, false,
+           "a DEM cycle stage that has not ended after this simulated time stops the run (timeout)",
+           REAL(dem.max_stage_time)),
+      WithUnit(Integer("dem.record_every", 100, 0, 2e9,
+                       "DEM cycle time-series spacing (0: no time series, only the stage table and works)",
+                       INT(dem.record_every)), "steps"),
   };
 }
 

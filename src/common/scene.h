@@ -122,6 +122,12 @@ struct DemSceneSpec {
   int threads = {};                 ///< [-] OpenMP threads (0: all); --threads overrides
   int checkpoint_every = {};        ///< [steps] checkpoint interval while settling (0: off)
   int vtk_every = {};               ///< [steps] VTK snapshot interval (0: only the final bed)
+  std::string probe_install = {};   ///< "ip" (pushed to ip.depth) or "wished_in_place" (installed, bed settled around it)
+  double peak_expansion = {};       ///< [-] ER_S where the constant-velocity expansion for F_S,r,peak stops
+  double load_filter_time = {};     ///< [s] low-pass time constant of the loads the criteria test
+  double servo_damping = {};        ///< [N s/m] actuator damping of the force-controlled anchors
+  double max_stage_time = {};       ///< [s] simulated time limit of one DEM cycle stage
+  int record_every = {};            ///< [steps] DEM cycle time-series spacing (0: none)
 };
 
 struct Scene {

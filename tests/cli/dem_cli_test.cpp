@@ -105,15 +105,19 @@ TEST(DemCli, TinySceneWritesJsonAndUsesTheCache) {
 
 }  // namespace
 
+// a tiny bed (~240 grains of ~4 mm in a 35 mm chamber) and a 6 mm probe: seconds per stage
+const char* const kTinyProbeScene =
+    "[dem]\nzone_radii = [0.5, 1.0]\nzone_scales = [20, 30]\nchamber_scale = 0.05\n"
+    "stiffness_scale = 1e-2\nsize_ratio = 1.2\ninsertion_fraction = 0.3\n"
+    "[probe]\ncone_diameter = 0.006\nshaft_diameter = 0.0065\nshaft_length = 0.005\n"
+    "neck_length = 0.001\ntip_length = 0.005\n[ip]\ndepth = 0.018\nvelocity = 0.4\n";
+
 // the initial-penetration stage: the probe pushed into the tiny bed writes Q_T and Q_S against depth
 TEST(DemCli, IpStageWritesForcesAgainstDepth) {
   fs::path dir = TempDir("tiny_ip");
   fs::create_directories(dir);
   const fs::path scene = dir / "tiny.toml", cache = dir / "cache", out = dir / "out";
-  std::ofstream(scene) << "[dem]\nzone_radii = [0.5, 1.0]\nzone_scales = [20, 30]\nchamber_scale = 0.05\n"
-                          "stiffness_scale = 1e-3\nsize_ratio = 1.2\ninsertion_fraction = 0.3\n"
-                          "[probe]\ncone_diameter = 0.006\nshaft_diameter = 0.0065\nshaft_length = 0.005\n"
-                          "neck_length = 0.001\ntip_length = 0.005\n[ip]\ndepth = 0.018\nvelocity = 0.4\n";
+  std::ofstream(scene) << kTinyProbeScene;
   const std::string base = "dem " + scene.string() + " --cache-dir " + cache.string() + " --threads 1 --no-plots";
   auto r = Burrow(base + " --stage ip --out " + out.string() + " --json -");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -1,0 +1,162 @@
+// The burrowing cycle in the DEM (issue 8): the stage machine of the study's six stages (Wang et
+// al. 2024, sec. 3; src/common/cycle.h) on the loads the grains put on the probe's parts, as a
+// ProbeDriver of the step loop. It runs the same cycle definition as the ROM (the scene's cycle.*
+// keys) and produces the same stage table and works (RunSummary).
+//
+//   SE   shaft anchor under force control (ProbeController's servo: m du'/dt = F_app - F_S,r - c u'),
+//        F_app raised in cycle.increments steps from the measured F_S,r at the start to
+//        F_S,r,target = cycle.target_fraction x F_S,r,peak; an increment ends when the wall's
+//        velocity falls below cycle.settle_velocity after its peak. Ends: C1 (last increment
+//        settled), C2 (ER_S > ER_S_max).
+//   TPO  tip, neck and cone pushed down at cycle.tip_velocity, the cone point oscillating laterally
+//        (cycle.oscillation_*), the shaft's servo holding F_S,r,target. Ends: C2, C3 (mu_p F_S,r <
+//        Q_T), C4 (tip advance >= cycle.advance_max cone diameters).
+//   TAE  shaft held; tip anchor under force control in increments to
+//        F_Tcyl,r,target = (Q_S,max of the IP + Q_T at the end of TPO) / soil.friction. Ends: C5, C6.
+//   SC   shaft contracts at cycle.contraction_velocity to its original radius (C7); the tip anchor's
+//        servo holds its target (held at its device limit once ER_T reaches ER_T_max).
+//   SR   shaft pulled down at cycle.retraction_velocity until it has advanced as far as the tip (C8);
+//        C9 (soil.friction F_Tcyl,r < Q_S) is a failure, "anchor_slip".
+//   TAC  tip anchor contracts at cycle.contraction_velocity to its original radius (C10).
+// Criteria on forces use the loads low-pass filtered over `filter_time` (grain-scale noise; the
+// stage table reports the filtered values). Works as the ROM books them (eqs. 1-6, magnitudes of
+// the power of each motion): W_SE = int |F_S,r v_S| in SE and TPO, W_TP = int |Q_T v_p|,
+// W_TO = int |F_x v_x| in TPO, W_TAE = int |F_Tcyl,r v_T| in TAE, SC, SR, W_SC = int |F_S,r v_S| in SC,
+// W_SR = int |Q_S v_r|, W_TAC = int |F_Tcyl,r v_T| in TAC.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/cycle.h"
+#include "common/scene.h"
+#include "dem_reference/probe_run.h"
+
+namespace burrow::dem {
+
+/// Everything the machine needs besides the cycle definition. SI units.
+struct DemCycleSetup {
+  ProbeDimensions dims;
+  ProbePose pose0;              ///< installed, closed probe at the cycle's start
+  CycleSpec cycle;              ///< the scene's cycle.* (the shared cycle definition)
+  double probe_friction = 0.0;  ///< [-] mu_p (C3)
+  double soil_friction = 0.0;   ///< [-] mu (TAE target, C9)
+  double shaft_mass = 0.0;      ///< [kg] mass of the shaft anchor's wall (servo)
+  double tip_mass = 0.0;        ///< [kg] mass of the tip anchor's wall (servo)
+  double servo_damping = 0.0;   ///< [N s/m] actuator damping of both servos
+  double filter_time = 0.0;     ///< [s] time constant of the load filter for the criteria (0: none)
+  double F_S_r_peak = 0.0;      ///< [N] from the constant-velocity expansion (MeasureShaftPeak)
+  double Q_S_max_ip = 0.0;      ///< [N] largest shaft resistance of the IP (TAE target)
+  double max_stage_time = 0.0;  ///< [s] a stage that has not ended by then stops the run ("timeout")
+  int record_every = 0;         ///< [steps] time-series spacing (0: none)
+};
+
+/// One time-series row (the columns of burrow run's timeseries.csv).
+struct DemCycleSample {
+  double t = 0.0;  ///< [s] since the cycle started
+  Stage stage = Stage::SE;
+  double ER_S = 0.0, ER_T = 0.0;       ///< [-]
+  double v_S = 0.0, v_T = 0.0;         ///< [m/s]
+  double z_tip = 0.0, z_shaft = 0.0;   ///< [m] depths of the cone point and the shaft bottom below the surface
+  double x_cone = 0.0;                 ///< [m] lateral cone offset
+  double F_S_r = 0.0, F_Tcyl_r = 0.0;  ///< [N] filtered anchor radial forces
+  double Q_T = 0.0, Q_S = 0.0, F_x = 0.0;  ///< [N] filtered tip and shaft resistance, lateral cone force
+  double W_tot = 0.0;                  ///< [J]
+};
+
+/// The cycle's stage machine as a ProbeDriver: DemAdvance until it returns kStoppedByObserver (then
+/// finished() says whether the cycle ended or failed). One cycle per machine.
+class DemCycleMachine : public ProbeDriver {
+ public:
+  /// `surface` [m]: the bed's surface height (depths are reported below it); t0 [s]: state time.
+  DemCycleMachine(const DemCycleSetup& setup, double surface, double t0);
+
+  const std::vector<ProbePart>& PartsAt(double t) override { return probe_.PartsAt(t); }
+  bool Loads(double t, double dt, const std::vector<PartLoad>& loads) override;
+
+  bool finished() const { return finished_; }
+  /// "ok", or why the cycle stopped ("anchor_slip", "no_advance", "timeout", ...)
+  const std::string& status() const { return status_; }
+  const std::string& message() const { return message_; }
+  Stage stage() const { return stage_; }
+  int increment() const { return increment_; }
+  const std::vector<StageRecord>& stages() const { return records_; }
+  const Works& works() const { return works_; }
+  double F_S_r_target() const { return F_S_target_; }
+  double F_Tcyl_r_target() const { return F_T_target_; }
+  const std::vector<DemCycleSample>& samples() const { return samples_; }
+  const ProbeController& probe() const { return probe_; }
+  /// tip advance [m] since the cycle started
+  double tip_advance() const { return setup_.pose0.z_cone_point - probe_.pose().z_cone_point; }
+  double shaft_advance() const { return setup_.pose0.z_shaft_bottom - probe_.pose().z_shaft_bottom; }
+
+ private:
+  struct Filtered {
+    double F_S = 0, F_T = 0, Q_T = 0, Q_S = 0, F_x = 0;
+  };
+  void Begin(Stage s);
+  void Close(const std::string& end);
+  void Fail(const std::string& status, const std::string& message);
+  void StartIncrements(bool shaft);
+  void NextIncrement(bool shaft);
+  bool IncrementSettled(double v);
+  double OscillationVelocity(double t_in_stage) const;
+
+  DemCycleSetup setup_;
+  ProbeController probe_;
+  double surface_ = 0.0, t0_ = 0.0, t_ = 0.0;
+  Stage stage_ = Stage::SE;
+  double t_stage_ = 0.0;
+  Filtered f_;
+  bool filter_started_ = false;
+  int slot_shaft_ = -1, slot_tip_ = -1, slot_cone_ = -1;
+  // increments
+  int increment_ = 0;
+  double F_inc_ = 0.0, F_S_target_ = 0.0, F_T_target_ = 0.0;
+  double v_peak_ = 0.0;
+  long steps_in_increment_ = 0;
+  bool tip_held_at_limit_ = false;
+  // stage bookkeeping
+  Works works_;
+  double work_at_stage_start_ = 0.0, u_S_start_ = 0.0, u_T_start_ = 0.0;
+  std::vector<StageRecord> records_;
+  std::vector<DemCycleSample> samples_;
+  long steps_ = 0;
+  bool finished_ = false;
+  std::string status_ = "ok", message_;
+};
+
+/// The constant-velocity shaft expansion that gives F_S,r,peak (sec. 3, Step I; Fig. 7's dashed
+/// lines): the shaft expands at `velocity` [m/s] to `ER_end`; the curve holds the filtered F_S,r
+/// against ER_S; peak = its largest value.
+struct ShaftPeakTest {
+  double F_peak = 0.0;               ///< [N]
+  double ER_at_peak = 0.0;           ///< [-]
+  std::vector<double> ER, F_S_r;     ///< [-], [N] (one row per `record_every` steps)
+  double ER_end = 0.0;               ///< [-] where the test ended
+  /// "ok" (reached ER_end), "overlap_limit" (grains reached the engine's overlap limit first: the
+  /// peak is the largest force before), or the engine's reason for stopping
+  std::string status = "ok";
+  std::int64_t steps = 0;
+};
+
+/// Runs the peak test on `state` (pass a copy: the test's expansion is not part of the cycle).
+ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorkspace& ws, const ProbeDimensions& d,
+                               const ProbePose& pose, double velocity, double ER_end, double filter_time, int threads);
+
+/// Wished-in-place probe: the grains overlapping the closed probe at `pose` are removed and the bed
+/// settles around the fixed probe until E_kin / (M |g| d_mean) < ke_ratio_stop (or max_steps).
+struct WishedInPlace {
+  int removed = 0;            ///< [-] grains taken out
+  std::int64_t steps = 0;     ///< [steps] of settling
+  double ke_ratio = 0.0;      ///< [-] at the end
+  bool settled = false;
+  std::string status = "ok";  ///< "ok" or the engine's reason for stopping
+};
+WishedInPlace InstallProbeInPlace(const DemModel& model, DemState& state, DemWorkspace& ws, const ProbeDimensions& d,
+                                  const ProbePose& pose, double ke_ratio_stop, std::int64_t max_steps, int threads);
+
+/// Removes the particles whose flag is set (keeps the order of the others; contacts invalidated).
+void RemoveParticles(DemState& state, const std::vector<char>& remove);
+
+}  // namespace burrow::dem

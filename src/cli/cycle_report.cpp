@@ -1,0 +1,37 @@
+#include "cli/cycle_report.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace burrow::cli {
+
+std::string StageTable(const RunSummary& r) {
+  std::ostringstream t;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-5s %-4s %-5s %9s %9s %9s %7s %7s %10s %10s %10s %10s\n", "cycle", "stage",
+                "end", "t_end[s]", "dt [s]", "tip[cm]", "ER_S", "ER_T", "F_S,r[N]", "F_Tcyl[N]", "v_S,r[m/s]",
+                "work [J]");
+  t << line;
+  for (const auto& s : r.stages) {
+    std::snprintf(line, sizeof line, "%-5d %-4s %-5s %9.4f %9.4f %9.3f %7.4f %7.4f %10.4g %10.4g %10.4g %10.4g\n",
+                  s.cycle, StageName(s.stage), s.end.c_str(), s.t_end, s.t_end - s.t_start, 100 * s.tip_advance,
+                  s.ER_S_end, s.ER_T_end, s.F_S_r_end, s.F_Tcyl_r_end, s.v_S_r_mean, s.work);
+    t << line;
+  }
+  return t.str();
+}
+
+std::string WorksText(const RunSummary& r) {
+  const Works& w = r.work;
+  double tot = w.total();
+  auto pct = [&](double x) { return tot > 0 ? 100.0 * x / tot : 0.0; };
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "works [J]: W_SE %.4g (%.1f%%)  W_TP %.4g (%.1f%%)  W_TO %.4g (%.1f%%)  W_TAE %.4g (%.1f%%)\n"
+                "           W_SC %.4g (%.1f%%)  W_SR %.4g (%.1f%%)  W_TAC %.4g (%.1f%%)  W_tot %.4g\n",
+                w.W_SE, pct(w.W_SE), w.W_TP, pct(w.W_TP), w.W_TO, pct(w.W_TO), w.W_TAE, pct(w.W_TAE), w.W_SC,
+                pct(w.W_SC), w.W_SR, pct(w.W_SR), w.W_TAC, pct(w.W_TAC), tot);
+  return buf;
+}
+
+}  // namespace burrow::cli

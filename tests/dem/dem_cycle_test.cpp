@@ -1,0 +1,216 @@
+// The DEM cycle's stage machine (dem_reference/dem_cycle.h) on scripted loads: the anchors' soil
+// is a linear spring F = F0 + k u, Q_T grows linearly with the tip's advance, Q_S is constant. Each
+// stage must end on the criterion the script makes true first, with the forces and works the
+// script implies; then the grain removal of the wished-in-place installation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/error.h"
+#include "dem_reference/dem_cycle.h"
+
+namespace burrow::dem {
+namespace {
+
+struct Script {
+  double F0_S = 2.0, k_S = 2000.0;  // [N], [N/m] shaft soil
+  double F0_T = 1.0, k_T = 3000.0;  // [N], [N/m] tip soil
+  double dQT_dz = 20.0;             // [N/m] Q_T per metre of tip advance
+  double Q_S = 0.5;                 // [N] shaft resistance in SR
+  double F_x = 0.3;                 // [N] lateral cone force magnitude
+};
+
+DemCycleSetup ScriptedSetup() {
+  DemCycleSetup s;
+  s.dims.shaft_radius = 0.0187, s.dims.cone_radius = 0.0178;
+  s.dims.shaft_length = 0.178, s.dims.neck_length = 0.0356, s.dims.tip_length = 0.0356, s.dims.cone_angle = 60.0;
+  s.pose0.z_cone_point = 0.1;
+  s.pose0.z_shaft_bottom = 0.1 + ConeHeight(s.dims) + s.dims.tip_length + s.dims.neck_length;
+  CycleSpec& c = s.cycle;
+  c.peak_velocity = 0.02, c.target_fraction = 0.8, c.increments = 10, c.settle_velocity = 0.001;
+  c.tip_velocity = 0.05, c.oscillation_velocity = 0.8;
+  c.oscillation_left = 0.025, c.oscillation_right = 0.05, c.oscillation_back = 0.025;
+  c.contraction_velocity = 0.1, c.retraction_velocity = 0.1;
+  c.ER_S_max = 0.5, c.ER_T_max = 0.5, c.advance_max = 1.0, c.cycles = 1;
+  s.probe_friction = 0.35, s.soil_friction = 0.275;
+  s.shaft_mass = 0.5, s.tip_mass = 0.2;
+  s.servo_damping = 60.0;  // [N s/m] near-critical for the scripted springs
+  s.filter_time = 0.0;
+  s.F_S_r_peak = 20.0;
+  s.Q_S_max_ip = 0.5;
+  s.max_stage_time = 5.0;
+  return s;
+}
+
+struct ScriptRun {
+  std::vector<StageRecord> stages;
+  std::string status;
+  Works works;
+  double tip_advance = 0.0, shaft_advance = 0.0, F_S_target = 0.0, F_T_target = 0.0;
+  long steps = 0;
+};
+
+ScriptRun RunScript(const DemCycleSetup& setup, const Script& sc, double dt = 1e-5) {
+  DemCycleMachine m(setup, 0.5, 0.0);
+  double t = 0.0;
+  std::vector<PartLoad> loads;
+  auto evaluate = [&]() {
+    const ProbePose& p = m.probe().pose();
+    loads.assign(m.probe().parts().size(), PartLoad{});
+    const int S = m.probe().Slot(ProbePartKind::Shaft), T = m.probe().Slot(ProbePartKind::Tip),
+              C = m.probe().Slot(ProbePartKind::Cone);
+    loads[size_t(S)].f_radial = sc.F0_S + sc.k_S * p.u_S;
+    loads[size_t(T)].f_radial = sc.F0_T + sc.k_T * p.u_T;
+    const double advance = setup.pose0.z_cone_point - p.z_cone_point;
+    loads[size_t(T)].fz = m.stage() == Stage::TPO ? sc.dQT_dz * advance : 0.0;
+    loads[size_t(S)].fz = m.stage() == Stage::SR ? sc.Q_S : 0.0;
+    loads[size_t(C)].fx = m.stage() == Stage::TPO ? sc.F_x : 0.0;
+  };
+  m.PartsAt(t);
+  evaluate();
+  bool go = m.Loads(t, 0.0, loads);
+  ScriptRun r;
+  while (go && r.steps < 5000000) {
+    t += dt;
+    m.PartsAt(t);
+    evaluate();
+    go = m.Loads(t, dt, loads);
+    ++r.steps;
+  }
+  EXPECT_TRUE(m.finished()) << "the machine did not finish in " << r.steps << " steps";
+  r.stages = m.stages(), r.status = m.status(), r.works = m.works();
+  r.tip_advance = m.tip_advance(), r.shaft_advance = m.shaft_advance();
+  r.F_S_target = m.F_S_r_target(), r.F_T_target = m.F_Tcyl_r_target();
+  return r;
+}
+
+std::string Ends(const ScriptRun& r) {
+  std::string s;
+  for (const auto& st : r.stages) s += std::string(StageName(st.stage)) + ":" + st.end + " ";
+  return s;
+}
+
+TEST(DemCycleMachine, WholeCycleEndsOnTheScriptedCriteria) {
+  DemCycleSetup setup = ScriptedSetup();
+  Script sc;
+  ScriptRun r = RunScript(setup, sc);
+  ASSERT_EQ(r.status, "ok") << Ends(r);
+  ASSERT_EQ(r.stages.size(), 6u) << Ends(r);
+  EXPECT_EQ(Ends(r), "SE:C1 TPO:C4 TAE:C5 SC:C7 SR:C8 TAC:C10 ");
+  // SE reaches the target 0.8 x 20 N within the settling tolerance (v < 1 mm/s: F within c v + k dt v)
+  EXPECT_DOUBLE_EQ(r.F_S_target, 16.0);
+  EXPECT_NEAR(r.stages[0].F_S_r_end, 16.0, 0.2);
+  EXPECT_NEAR(r.stages[0].ER_S_end, (16.0 - sc.F0_S) / sc.k_S / setup.dims.shaft_radius, 0.01);
+  // TPO: one cone diameter at 0.05 m/s, the shaft holding its force
+  EXPECT_NEAR(r.stages[1].tip_advance, 0.0356, 0.05 * 1e-5 * 2);
+  EXPECT_NEAR(r.stages[1].t_end - r.stages[1].t_start, 0.0356 / 0.05, 1e-4);
+  EXPECT_NEAR(r.stages[1].F_S_r_end, 16.0, 0.2);
+  EXPECT_NEAR(r.stages[1].Q_T_end, sc.dQT_dz * 0.0356, 1e-3);
+  // TAE target (Q_S,max + Q_T end) / mu
+  EXPECT_NEAR(r.F_T_target, (0.5 + sc.dQT_dz * 0.0356) / 0.275, 1e-3);
+  EXPECT_NEAR(r.stages[2].F_Tcyl_r_end, r.F_T_target, 0.1);
+  // SC and TAC back to the original radii, SR as far as the tip went
+  EXPECT_NEAR(r.stages[3].ER_S_end, 0.0, 1e-4);
+  EXPECT_NEAR(r.shaft_advance, r.tip_advance, 0.1 * 1e-5 + 1e-9);
+  EXPECT_NEAR(r.stages[5].ER_T_end, 0.0, 1e-4);
+  // works: W_SE = int F du of the spring to its SE end; W_TP = int Q_T v_p dt = dQT/dz a^2 / 2;
+  // W_TO = F_x v_TO t_TPO; W_SR = Q_S x shaft advance
+  const double u = r.stages[0].ER_S_end * setup.dims.shaft_radius;
+  EXPECT_NEAR(r.works.W_SE, sc.F0_S * u + 0.5 * sc.k_S * u * u, 0.01 * r.works.W_SE);
+  EXPECT_NEAR(r.works.W_TP, 0.5 * sc.dQT_dz * 0.0356 * 0.0356, 1e-3 * r.works.W_TP);
+  EXPECT_NEAR(r.works.W_TO, sc.F_x * 0.8 * 0.0356 / 0.05, 1e-3 * r.works.W_TO);
+  EXPECT_NEAR(r.works.W_SR, sc.Q_S * r.shaft_advance, 1e-3 * r.works.W_SR);
+  EXPECT_GT(r.works.W_SC, 0.0);
+  EXPECT_GT(r.works.W_TAC, 0.0);
+  double sum = 0.0;
+  for (const auto& s : r.stages) sum += s.work;
+  EXPECT_NEAR(sum, r.works.total(), 1e-12 * r.works.total());
+}
+
+TEST(DemCycleMachine, TipResistanceBeyondTheShaftAnchorEndsTpoOnC3) {
+  DemCycleSetup setup = ScriptedSetup();
+  Script sc;
+  sc.dQT_dz = 300.0;  // mu_p F_S = 0.35 x 16 = 5.6 N is reached at 18.7 mm
+  ScriptRun r = RunScript(setup, sc);
+  ASSERT_GE(r.stages.size(), 2u) << Ends(r);
+  EXPECT_EQ(r.stages[1].end, "C3") << Ends(r);
+  EXPECT_NEAR(r.stages[1].tip_advance, 0.35 * r.stages[1].F_S_r_end / 300.0, 2e-4);
+  EXPECT_EQ(r.status, "ok") << Ends(r);
+}
+
+TEST(DemCycleMachine, SoftShaftSoilEndsSeOnC2AndTheTipCannotAdvance) {
+  DemCycleSetup setup = ScriptedSetup();
+  Script sc;
+  sc.k_S = 200.0;  // 16 N would need u = 70 mm: ER 3.7 > 0.5
+  ScriptRun r = RunScript(setup, sc);
+  ASSERT_GE(r.stages.size(), 1u);
+  EXPECT_EQ(r.stages[0].end, "C2") << Ends(r);
+  EXPECT_GT(r.stages[0].ER_S_end, 0.5);
+  EXPECT_EQ(r.status, "no_advance") << Ends(r);
+}
+
+TEST(DemCycleMachine, SoftTipSoilEndsTaeOnC6AndTheAnchorStaysAtItsLimit) {
+  DemCycleSetup setup = ScriptedSetup();
+  Script sc;
+  sc.k_T = 20.0;
+  sc.Q_S = 0.1;  // below mu F_Tcyl,r = 0.275 x 1.18 N of the soft anchor at its limit (else C9)
+  ScriptRun r = RunScript(setup, sc);
+  ASSERT_EQ(r.stages.size(), 6u) << Ends(r);
+  EXPECT_EQ(r.stages[2].end, "C6") << Ends(r);
+  EXPECT_NEAR(r.stages[3].ER_T_end, r.stages[2].ER_T_end, 1e-9);  // held at the limit through SC
+}
+
+TEST(DemCycleMachine, ShaftResistanceAboveTheTipAnchorIsAnAnchorSlip) {
+  DemCycleSetup setup = ScriptedSetup();
+  Script sc;
+  sc.Q_S = 100.0;
+  ScriptRun r = RunScript(setup, sc);
+  ASSERT_EQ(r.stages.size(), 5u) << Ends(r);
+  EXPECT_EQ(r.stages[4].end, "anchor_slip");
+  EXPECT_EQ(r.status, "anchor_slip");
+}
+
+TEST(DemCycleMachine, AStageThatCannotEndTimesOut) {
+  DemCycleSetup setup = ScriptedSetup();
+  setup.cycle.tip_velocity = 1e-3;  // 35.6 s for one diameter
+  setup.max_stage_time = 0.5;
+  Script sc;
+  ScriptRun r = RunScript(setup, sc);
+  EXPECT_EQ(r.status, "timeout");
+}
+
+TEST(DemCycleMachine, RejectsAMissingPeakForce) {
+  DemCycleSetup setup = ScriptedSetup();
+  setup.F_S_r_peak = 0.0;
+  EXPECT_THROW(DemCycleMachine(setup, 0.5, 0.0), InputError);
+}
+
+TEST(RemoveParticles, KeepsTheOthersInOrderWithTheirIds) {
+  DemState s;
+  for (int i = 0; i < 5; ++i) {
+    s.x.push_back(i), s.y.push_back(0), s.z.push_back(0);
+    s.vx.push_back(10 * i), s.vy.push_back(0), s.vz.push_back(0);
+    s.fx.push_back(0), s.fy.push_back(0), s.fz.push_back(0);
+    s.radius.push_back(1e-3), s.mass.push_back(1.0 + i), s.id.push_back(100 + i);
+  }
+  s.contacts.valid = true, s.forces_valid = true;
+  RemoveParticles(s, {0, 1, 0, 1, 0});
+  ASSERT_EQ(s.size(), 3);
+  EXPECT_EQ(s.id, (std::vector<int>{100, 102, 104}));
+  EXPECT_EQ(s.vx, (std::vector<double>{0, 20, 40}));
+  EXPECT_EQ(s.mass, (std::vector<double>{1, 3, 5}));
+  EXPECT_FALSE(s.contacts.valid);
+  EXPECT_FALSE(s.forces_valid);
+}
+
+TEST(DimensionsOf, ConvertsTheScenesConeAngleToDegrees) {
+  ProbeSpec p;
+  p.shaft_diameter = 0.0374, p.cone_diameter = 0.0356, p.shaft_length = 0.178, p.neck_length = 0.0356;
+  p.tip_length = 0.0356, p.cone_angle = 60.0 * M_PI / 180.0;  // the scene holds radians
+  ProbeDimensions d = DimensionsOf(p);
+  EXPECT_NEAR(d.cone_angle, 60.0, 1e-12);
+  EXPECT_NEAR(ConeHeight(d), 0.0178 * std::sqrt(3.0), 1e-12);  // R_c / tan 30 deg
+}
+
+}  // namespace
+}  // namespace burrow::dem
