@@ -27,6 +27,7 @@
 
 #include "dem_reference/bed.h"
 #include "dem_reference/engine.h"
+#include "dem_reference/liggghts_deck.h"
 
 namespace {
 
@@ -281,52 +282,25 @@ int Relax(const std::string& dir, long steps, long free_steps) {
   return 0;
 }
 
-// LIGGGHTS data file (atom_style granular: id type diameter density x y z; velocities with omega)
-// and input deck with the same material, walls, time step, skin and gravity
+// LIGGGHTS data file and input deck with the same material, walls, time step, skin and gravity
+// (dem_reference/liggghts_deck.h, shared with burrow export liggghts), plus this benchmark's
+// diagnostics: rotational energy, contacts and the pair virial at the start and the end
 int Export(const std::string& dir, long steps) {
   const DemModel m = BuildDemModel(SceneSpec(kGravity));
   DemState s = LoadBed(m, dir + "/bed.txt");
   Geometry g = Contacts(m, s);
-  FILE* f = std::fopen((dir + "/bed.data").c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write bed.data");
-  std::fprintf(f, "LIGGGHTS data file: burrow liggghts_compare bed\n\n%d atoms\n2 atom types\n\n", s.size());
   const double pad = 2e-3;
-  std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n", -kChamber - pad, kChamber + pad,
-               -kChamber - pad, kChamber + pad, -pad, g.top + 10e-3);
-  std::fprintf(f, "Atoms\n\n");
-  const double rho = m.spec.grain.density;
-  for (int i = 0; i < s.size(); ++i)
-    std::fprintf(f, "%d 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2 * s.radius[i], rho, s.x[i], s.y[i], s.z[i]);
-  std::fprintf(f, "\nVelocities\n\n");
-  for (int i = 0; i < s.size(); ++i)
-    std::fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, s.vx[i], s.vy[i], s.vz[i], s.wx[i], s.wy[i],
-                 s.wz[i]);
-  std::fclose(f);
-  const Material& a = m.spec.grain;
-  const Material& w = m.spec.wall;
-  const double mu_gw = std::min(a.friction, w.friction), e_gw = std::sqrt(a.restitution * w.restitution);
+  LiggghtsBox box;
+  box.lo[0] = box.lo[1] = -kChamber - pad, box.hi[0] = box.hi[1] = kChamber + pad;
+  box.lo[2] = -pad, box.hi[2] = g.top + 10e-3;
+  std::ofstream(dir + "/bed.data") << LiggghtsDataFile(s, m.spec.grain.density, box, "burrow liggghts_compare bed");
   std::ofstream in(dir + "/in.bench");
-  in.precision(17);
   in << "# LIGGGHTS 3.8 deck written by burrow bench/liggghts_compare (export): the same bed, material,\n"
         "# walls, time step and skin as burrow's run; the loop time of 'run' is the measurement.\n"
-        "# limitForce on: no tensile normal force, as burrow (contact.h)\n"
         "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\n"
         "units si\nhard_particles yes\n"
         "read_data bed.data\n"
-     << "neighbor " << m.skin << " bin\nneigh_modify delay 0\n"
-     << "fix m1 all property/global youngsModulus peratomtype " << a.youngs_modulus << " " << w.youngs_modulus << "\n"
-     << "fix m2 all property/global poissonsRatio peratomtype " << a.poisson << " " << w.poisson << "\n"
-     << "fix m3 all property/global coefficientRestitution peratomtypepair 2 " << a.restitution << " " << e_gw << " "
-     << e_gw << " " << w.restitution << "\n"
-     << "fix m4 all property/global coefficientFriction peratomtypepair 2 " << a.friction << " " << mu_gw << " "
-     << mu_gw << " " << w.friction << "\n"
-     << "pair_style gran model hertz tangential history limitForce on\npair_coeff * *\n"
-     << "timestep " << m.dt << "\n"
-     << "fix floor all wall/gran model hertz tangential history primitive type 2 zplane 0.0 limitForce on\n"
-     << "fix chamber all wall/gran model hertz tangential history primitive type 2 zcylinder "
-     << kChamber << " 0.0 0.0 limitForce on\n"
-     << "fix gravi all gravity " << kGravity << " vector 0.0 0.0 -1.0\n"
-     << "fix integr all nve/sphere\n"
+     << LiggghtsPhysics(m, m.spec.grain.friction) << LiggghtsIntegrator(m, 0.0)
      << "compute rke all erotate/sphere\n"
      << "compute cn all contact/atom\ncompute ncontact all reduce sum c_cn\n"
      << "compute sa all stress/atom pair\ncompute sv all reduce sum c_sa[1] c_sa[2] c_sa[3]\n"

@@ -7,6 +7,8 @@ add_library(burrow_dem
   bed.cpp
   probe.cpp
   stl.cpp
+  liggghts_deck.cpp
+  liggghts_results.cpp
   probe_run.cpp
   dem_cycle.cpp
   bed_prepare.cpp

@@ -1,0 +1,54 @@
+// Reading a run of a deck written by liggghts_deck.h back into burrow's quantities: the per-part
+// forces of fix ave/time (forces.txt) and what the LIGGGHTS log says (the deck's "burrow: ..."
+// notes, errors, loop times). The initial penetration's force-depth curve and works follow from
+// the samples and the deck's numbers (the probe moves at a prescribed speed).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace burrow::dem {
+
+/// One row of forces.txt: the averages over the out_every steps up to `step`.
+struct LiggghtsForceSample {
+  std::int64_t step = 0;
+  double t = 0.0;       ///< [s] simulated time
+  double z_cone = 0.0;  ///< [m] cone point height
+  std::vector<std::array<double, 3>> force;  ///< [N] grains' force on each part (deck order)
+};
+
+/// Parses forces.txt for a deck with `n_parts` meshes; throws InputError naming `origin`, the line
+/// and what was expected when a row is malformed (a truncated last row, cut off by a stopped run,
+/// is dropped).
+std::vector<LiggghtsForceSample> ParseLiggghtsForces(const std::string& text, int n_parts, const std::string& origin);
+
+/// What a LIGGGHTS log says about the run.
+struct LiggghtsLog {
+  std::vector<std::string> notes;   ///< the deck's "burrow: ..." lines, without the prefix
+  std::vector<std::string> errors;  ///< "ERROR ..." lines
+  double loop_time = 0.0;           ///< [s] sum of the runs' loop times
+  std::int64_t steps = 0;           ///< [steps] sum over the runs
+  int ranks = 0;                    ///< MPI processes of the last run
+  int atoms = 0;                    ///< atoms at the end of the last run
+  bool ip_done = false;             ///< the deck reached "ip done"
+};
+
+LiggghtsLog ParseLiggghtsLog(const std::string& text);
+
+/// The initial penetration from the samples: depths below `surface` [m], Q_T (every part but the
+/// shaft, vertical) and Q_S (the shaft), works W = sum of fz v dt per part (the parts move down at
+/// `velocity` [m/s]; power delivered to the grains fz v).
+struct LiggghtsIp {
+  std::vector<double> depth, Q_T, Q_S;  ///< [m], [N], [N] per sample
+  double depth_end = 0.0;               ///< [m]
+  double Q_T_end = 0.0, Q_S_max = 0.0;  ///< [N]
+  std::vector<double> work;             ///< [J] per part
+  double work_total = 0.0;              ///< [J]
+};
+
+LiggghtsIp LiggghtsIpFromSamples(const std::vector<LiggghtsForceSample>& samples, const std::vector<std::string>& parts,
+                                 double surface, double velocity, double dt, int output_every);
+
+}  // namespace burrow::dem
