@@ -4,7 +4,7 @@
 # frame pointers kept, UBSan not recovering) into ./build-asan and runs the whole CTest suite there.
 # Any sanitizer report fails the stage, also one from a `burrow` child process whose exit status a
 # CLI test does not look at: reports go to build-asan/sanitizer-logs/, which must stay empty.
-# Tests labelled `asan_slow` are left out of this run only (none today; docs/hardening.md).
+# Tests labelled `asan_slow` are left out of this run only (the LIGGGHTS round trip; docs/hardening.md).
 # BURROW_SKIP_SANITIZE=1 skips the stage (for quick local runs; CI always runs it).
 # Usage: bash scripts/test-sanitize.sh [extra ctest arguments, e.g. -R Scene]
 set -euo pipefail

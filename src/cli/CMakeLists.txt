@@ -8,6 +8,7 @@ add_executable(burrow
   cmd_cavity.cpp
   cycle_report.cpp
   cmd_keys.cpp
+  cmd_liggghts.cpp
   cmd_paper.cpp
   cmd_run.cpp
   cmd_scale.cpp

@@ -19,6 +19,7 @@ void AddDatasetCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);
 void AddSizeCommand(CLI::App& app);
 void AddDemCommand(CLI::App& app);
+void AddLiggghtsCommands(CLI::App& app);  ///< export liggghts, import liggghts
 
 /// The Markdown table of docs/scenes.md.
 std::string SceneKeysMarkdown();

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   burrow::cli::AddSweepCommand(app);
   burrow::cli::AddSizeCommand(app);
   burrow::cli::AddDemCommand(app);
+  burrow::cli::AddLiggghtsCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,332 @@
+// burrow export liggghts SCENE --out DIR: the scene as a LIGGGHTS 3.8 input deck for MPI runs
+// (dem_reference/liggghts_deck.h), with the STL meshes of the probe, a manifest (deck.json), a
+// README with the mpirun command and the cost estimate, and a Slurm job script.
+// burrow import liggghts DIR --json FILE: the run's forces.txt and log back into burrow's summary
+// (dem_reference/liggghts_results.h). docs/liggghts.md.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "common/error.h"
+#include "common/output.h"
+#include "common/scene.h"
+#include "dem_reference/bed_io.h"
+#include "dem_reference/liggghts_deck.h"
+#include "dem_reference/liggghts_results.h"
+
+namespace burrow::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace burrow::dem;
+
+// [particle-steps per CPU second] LIGGGHTS 3.8 measured on this project's 2-core machine, one
+// process on a settled 40,000-grain bed with free rotation (bench/results/liggghts_compare.md,
+// "CPU time per step"). The basis of every cost estimate.
+constexpr double kLiggghtsRate = 2.94e6;
+
+struct ExportArgs {
+  std::string scene, out, bed, stage = "ip";
+  std::vector<std::string> sets, params;
+  int mesh_segments = 48, output_every = 0;
+};
+
+struct Cost {
+  std::int64_t settle_steps = 0, ip_steps = 0;
+  double core_hours = 0.0;
+  int ranks = 2;
+  double wall_hours = 0.0;
+};
+
+// settling: three free-fall times of the insertion cloud's height (what burrow's compact beds took,
+// within a factor 2: docs/liggghts.md); the initial penetration: exactly the deck's steps
+Cost EstimateCost(const LiggghtsDeck& deck, double g) {
+  Cost c;
+  if (deck.settle_max_steps > 0)
+    c.settle_steps = std::int64_t(3.0 * std::sqrt(2.0 * deck.cloud_height / g) / deck.dt);
+  c.ip_steps = deck.ip_steps;
+  c.core_hours = double(deck.particles) * double(c.settle_steps + c.ip_steps) / kLiggghtsRate / 3600.0;
+  c.ranks = std::max(2, std::min(128, int(std::lround(deck.particles / 3000.0))));
+  c.wall_hours = std::max(0.25, 2.0 * c.core_hours / c.ranks);  // 50 % parallel efficiency
+  return c;
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string Sci(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::string SlurmTime(double hours) {
+  long minutes = long(std::ceil(hours * 60.0));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:00", minutes / 60, minutes % 60);
+  return buf;
+}
+
+std::string ReadmeText(const ExportArgs& a, const Scene& sc, const LiggghtsDeck& deck, const Cost& cost) {
+  std::ostringstream r;
+  r << "# LIGGGHTS deck: " << sc.title << "\n\n"
+    << "Written by `burrow export liggghts " << a.scene << " --out " << a.out
+    << (a.bed.empty() ? "" : " --bed " + a.bed) << "` (stage " << a.stage << "; docs/liggghts.md in burrow).\n\n"
+    << "| | |\n|---|---|\n"
+    << "| grains | " << deck.particles << (a.bed.empty() ? " (inserted and settled by the deck)" : " (burrow's settled bed, bed.data)") << " |\n"
+    << "| gravity | " << FormatValue(sc.gravity.g) << " m/s2 (N = " << FormatValue(sc.gravity.N) << ") |\n"
+    << "| time step | " << FormatValue(deck.dt) << " s |\n";
+  if (deck.settle_max_steps > 0)
+    r << "| settling | two friction phases, each until E_kin / (M g d) < dem.settle_ke_ratio, at most "
+      << deck.settle_max_steps << " steps (`-var settle_max_steps N`) |\n";
+  if (deck.ip_steps > 0)
+    r << "| initial penetration | " << deck.ip_steps << " steps: cone point from " << FormatValue(deck.start_above_surface)
+      << " m above the surface to " << FormatValue(deck.ip_depth) << " m below at " << FormatValue(deck.ip_velocity)
+      << " m/s; forces averaged every " << deck.output_every << " steps into forces.txt |\n";
+  r << "\n## Run\n\n```sh\nmpirun -np 2 liggghts -in in.burrow -echo none -screen /dev/null -log log.liggghts\n```\n\n"
+    << "As root, OpenMPI also wants `--allow-run-as-root` (or `OMPI_ALLOW_RUN_AS_ROOT=1 "
+       "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1`); on more ranks than cores add `--oversubscribe`. Use `-screen /dev/null`, "
+       "not `-screen none`: LIGGGHTS 3.8 (Debian) crashes reading the STL meshes with `-screen none`. "
+       "Every `index` variable at the top of in.burrow can be overridden with `-var NAME VALUE` "
+       "(e.g. `-var ip_steps 500` for a short trial).\n\n"
+    << "On a cluster: `sbatch job.slurm` (edit the module line and the account for your site).\n\n"
+    << "## Read the results back\n\n```sh\nburrow import liggghts " << a.out << " --json summary.json --csv ip.csv\n```\n\n"
+    << "## Cost estimate\n\n"
+    << "At LIGGGHTS' measured " << FormatValue(kLiggghtsRate / 1e6)
+    << " M particle-steps per CPU second (one process, settled 40,000-grain bed; burrow's "
+       "bench/results/liggghts_compare.md):\n\n"
+    << "| part | steps | particle-steps | core-hours |\n|---|---|---|---|\n";
+  auto row = [&](const char* what, std::int64_t steps) {
+    double ps = double(deck.particles) * double(steps);
+    r << "| " << what << " | " << steps << " | " << Sci(ps) << " | "
+      << Fixed(ps / kLiggghtsRate / 3600.0, 2) << " |\n";
+  };
+  if (cost.settle_steps > 0) row("settling (estimate: 3 free-fall times of the insertion cloud)", cost.settle_steps);
+  if (cost.ip_steps > 0) row("initial penetration (exact)", cost.ip_steps);
+  if (cost.settle_steps > deck.settle_max_steps)
+    r << "\n**The settling estimate exceeds the deck's " << deck.settle_max_steps
+      << " steps per phase (dem.settle_max_steps)**: run with `-var settle_max_steps " << 2 * cost.settle_steps
+      << "` (or export with `--set dem.settle_max_steps=...`), or the first phase stops unsettled and "
+         "`burrow import liggghts` reports status not_settled.\n";
+  r << "\nTotal about " << Fixed(cost.core_hours, 2) << " core-hours; job.slurm asks for " << cost.ranks
+    << " ranks and " << SlurmTime(cost.wall_hours) << " (twice the ideal time: 50 % parallel efficiency). "
+       "Dilute phases (the falling cloud) and restricted rotation cost less per particle-step than the "
+       "measured settled bed.\n";
+  return r.str();
+}
+
+std::string SlurmText(const LiggghtsDeck& deck, const Cost& cost) {
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# Slurm job for this LIGGGHTS deck (written by burrow export liggghts). Adapt the account,\n"
+    << "# partition and module lines to your site; the time is from the README's cost estimate.\n"
+    << "#SBATCH --job-name=burrow-liggghts\n"
+    << "#SBATCH --ntasks=" << cost.ranks << "\n"
+    << "#SBATCH --time=" << SlurmTime(cost.wall_hours) << "\n"
+    << "#SBATCH --output=slurm-%j.out\n"
+    << "##SBATCH --account=YOUR_ACCOUNT\n##SBATCH --partition=YOUR_PARTITION\n\n"
+    << "set -euo pipefail\n"
+    << "# module load liggghts openmpi   # site-specific\n"
+    << "cd \"$SLURM_SUBMIT_DIR\"\n"
+    << "# " << deck.particles << " grains over " << cost.ranks << " ranks\n"
+    << "srun liggghts -in in.burrow -echo none -screen /dev/null -log log.liggghts\n";
+  return s.str();
+}
+
+void RunExport(const ExportArgs& a) {
+  // everything that can be wrong is checked before the first file is written
+  LoadedScene loaded = LoadSceneWithParams(a.scene, a.params, a.sets);
+  const Scene& sc = loaded.scene;
+  BedSetup setup = MakeBedSetup(sc);
+  Bed bed;
+  LiggghtsExportOptions opt;
+  opt.stage = a.stage;
+  opt.mesh_segments = a.mesh_segments;
+  opt.output_every = a.output_every;
+  if (!a.bed.empty()) {
+    std::string why;
+    if (!LoadBedFile(a.bed, BedFileKind::kSettledBed, setup, &bed, &why))
+      throw InputError("--bed " + a.bed + ": " + why + " (a settled bed of this scene, e.g. the cache_file that "
+                       "burrow dem SCENE writes into its bed_report.json)");
+    opt.bed = &bed.state;
+    opt.bed_surface = MeasureSettledBed(setup, bed.state).surface_height;
+  }
+  LiggghtsDeck deck = MakeLiggghtsDeck(sc, setup, opt);
+  const Cost cost = EstimateCost(deck, sc.gravity.g);
+
+  nlohmann::json parts = deck.parts;
+  nlohmann::json files = nlohmann::json::array();
+  for (const auto& f : deck.files) files.push_back(f.path);
+  nlohmann::json manifest = {
+      {"format", "burrow liggghts deck"},
+      {"version", 1},
+      {"scene", a.scene},
+      {"title", sc.title},
+      {"gravity", {{"g", sc.gravity.g}, {"N", sc.gravity.N}}},
+      {"stage", a.stage},
+      {"bed", a.bed.empty() ? "liggghts" : "burrow"},
+      {"bed_file", a.bed},
+      {"particles", deck.particles},
+      {"dt", deck.dt},
+      {"parts", parts},
+      {"surface", deck.surface >= 0.0 ? nlohmann::json(deck.surface) : nlohmann::json(nullptr)},
+      {"probe_length", deck.probe_length},
+      {"ip",
+       {{"velocity", deck.ip_velocity},
+        {"depth", deck.ip_depth},
+        {"start_above_surface", deck.start_above_surface},
+        {"steps", deck.ip_steps},
+        {"output_every", deck.output_every}}},
+      {"settle", {{"max_steps", deck.settle_max_steps}, {"check", deck.settle_check}}},
+      {"box", {{"lo", deck.box.lo}, {"hi", deck.box.hi}}},
+      {"cost", {{"settle_steps_estimate", cost.settle_steps},
+                {"ip_steps", cost.ip_steps},
+                {"core_hours", cost.core_hours},
+                {"rate_particle_steps_per_cpu_s", kLiggghtsRate}}},
+      {"files", files}};
+
+  EnsureDirectory(a.out);
+  if (!deck.parts.empty()) EnsureDirectory(a.out + "/meshes");
+  for (const auto& f : deck.files) WriteFileAtomic(a.out + "/" + f.path, f.text);
+  WriteFileAtomic(a.out + "/deck.json", manifest.dump(2) + "\n");
+  WriteFileAtomic(a.out + "/scene.toml", SceneToToml(loaded));
+  WriteFileAtomic(a.out + "/README.md", ReadmeText(a, sc, deck, cost));
+  WriteFileAtomic(a.out + "/job.slurm", SlurmText(deck, cost));
+  std::printf("burrow export liggghts: %s -> %s (%d grains, %s bed, stage %s)\n", a.scene.c_str(), a.out.c_str(),
+              deck.particles, a.bed.empty() ? "LIGGGHTS-settled" : "burrow's", a.stage.c_str());
+  std::printf("  run:  cd %s && mpirun -np 2 liggghts -in in.burrow -echo none -screen /dev/null -log log.liggghts\n",
+              a.out.c_str());
+  std::printf("  cost: about %.3g core-hours (%lld settling steps estimated, %lld IP steps)\n", cost.core_hours,
+              static_cast<long long>(cost.settle_steps), static_cast<long long>(cost.ip_steps));
+}
+
+struct ImportArgs {
+  std::string dir, json, csv, log;
+};
+
+void RunImport(const ImportArgs& a) {
+  const std::string manifest_path = a.dir + "/deck.json";
+  if (!fs::exists(manifest_path))
+    throw InputError(a.dir + ": no deck.json (not a folder written by burrow export liggghts)");
+  nlohmann::json m;
+  try {
+    m = nlohmann::json::parse(ReadTextFile(manifest_path, "deck manifest"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(manifest_path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  if (m.value("format", "") != "burrow liggghts deck" || m.value("version", 0) != 1)
+    throw InputError(manifest_path + ": format/version is not \"burrow liggghts deck\" 1");
+  const std::string log_path = a.log.empty() ? a.dir + "/log.liggghts" : a.log;
+  if (!fs::exists(log_path))
+    throw InputError(log_path + ": no LIGGGHTS log (run the deck with -log log.liggghts, or name the log with --log)");
+  const LiggghtsLog log = ParseLiggghtsLog(ReadTextFile(log_path, "LIGGGHTS log"));
+  const std::string stage = m.at("stage");
+  const int particles = m.at("particles");
+
+  std::string status = "ok", message;
+  auto fail = [&](const std::string& s, const std::string& why) {
+    if (status == "ok") status = s, message = why;
+  };
+  if (!log.errors.empty()) fail("liggghts_error", log.errors.front());
+  if (log.atoms > 0 && log.atoms < particles)
+    fail("particles_lost", std::to_string(particles - log.atoms) + " of " + std::to_string(particles) +
+                               " grains left the box");
+  for (const auto& n : log.notes)
+    if (n.find("not settled") != std::string::npos) fail("not_settled", n);
+
+  nlohmann::json summary = {{"engine", "liggghts"},
+                            {"gravity", m.at("gravity")},
+                            {"status", "ok"},
+                            {"stages", nlohmann::json::array()}};
+  nlohmann::json notes = log.notes;
+  summary["bed"] = {{"source", m.at("bed")}, {"particles", log.atoms}, {"notes", notes}};
+  std::string csv;
+  if (stage == "ip") {
+    const std::string forces_path = a.dir + "/forces.txt";
+    if (!fs::exists(forces_path))
+      throw InputError(forces_path + ": not found (the deck writes it during the initial penetration)");
+    std::vector<std::string> parts = m.at("parts");
+    const auto samples = ParseLiggghtsForces(ReadTextFile(forces_path, "forces file"), int(parts.size()), forces_path);
+    double surface = -1.0;
+    if (m.at("surface").is_number()) surface = m.at("surface");
+    for (const auto& n : log.notes)  // "ip starts at step S: surface X m, cone point Y m"
+      if (double s, z; std::sscanf(n.c_str(), "ip starts at step %*d: surface %lf m, cone point %lf m", &s, &z) == 2)
+        surface = s;
+    if (surface < 0.0) throw InputError(log_path + ": no \"burrow: ip starts\" line with the surface height");
+    const auto& ipm = m.at("ip");
+    const double v = ipm.at("velocity"), depth = ipm.at("depth"), dt = m.at("dt");
+    const int every = ipm.at("output_every");
+    const LiggghtsIp ip = LiggghtsIpFromSamples(samples, parts, surface, v, dt, every);
+    // the last window ends within one window's travel of the final depth
+    const double window = v * every * dt;
+    if (!log.ip_done || ip.depth_end < depth - 1.5 * window - 1e-12)
+      fail("incomplete", "the initial penetration reached " + FormatValue(ip.depth_end) + " m of " +
+                             FormatValue(depth) + " m" + (log.ip_done ? "" : " (no \"ip done\" in the log)"));
+    nlohmann::json works;
+    for (size_t p = 0; p < parts.size(); ++p) works[parts[p]] = ip.work[p];
+    summary["ip"] = {{"depth", ip.depth_end}, {"Q_T_end", ip.Q_T_end}, {"Q_S_max", ip.Q_S_max},
+                     {"work", ip.work_total}, {"work_parts", works}, {"samples", samples.size()},
+                     {"surface_height", surface}, {"steps", ipm.at("steps")}, {"output_every", every}};
+    std::ostringstream c;
+    c << "depth_m,Q_T_N,Q_S_N\n";
+    for (size_t k = 0; k < ip.depth.size(); ++k)
+      c << FormatValue(ip.depth[k]) << ',' << FormatValue(ip.Q_T[k]) << ',' << FormatValue(ip.Q_S[k]) << '\n';
+    csv = c.str();
+  }
+  summary["status"] = status;
+  if (!message.empty()) summary["message"] = message;
+  summary["solver"] = {{"wall_time_s", log.loop_time}, {"ranks", log.ranks}, {"steps", log.steps},
+                       {"particles", log.atoms}, {"log", log_path}};
+  if (!a.csv.empty()) {
+    if (csv.empty()) throw InputError("--csv: the deck has no initial penetration (stage " + stage + ")");
+    WriteFileAtomic(a.csv, csv);
+  }
+  WriteJson(summary, a.json);
+  if (status != "ok") throw NumericalError("the LIGGGHTS run did not complete (" + status + "): " + message);
+}
+
+}  // namespace
+
+void AddLiggghtsCommands(CLI::App& app) {
+  auto* exp = app.add_subcommand("export", "Export a scene to another engine's input (today: LIGGGHTS)");
+  exp->require_subcommand(1);
+  auto ea = std::make_shared<ExportArgs>();
+  auto* el = exp->add_subcommand("liggghts", "The scene as a LIGGGHTS 3.8 input deck for MPI runs (docs/liggghts.md)");
+  el->footer(
+      "Examples:\n"
+      "  burrow export liggghts scenes/paper.toml --out out/lig_paper\n"
+      "  burrow dem scenes/liggghts_ip.toml --json s.json   # settles and caches the bed\n"
+      "  burrow export liggghts scenes/liggghts_ip.toml --bed \"$(jq -r .bed.cache_file s.json)\" --out out/lig_ip\n"
+      "Then: cd DIR && mpirun -np 2 liggghts -in in.burrow -echo none -screen /dev/null -log log.liggghts");
+  el->add_option("SCENE", ea->scene, "scene file (TOML)")->required();
+  el->add_option("--out", ea->out, "output folder for the deck")->required();
+  el->add_option("--params", ea->params, "parameter file(s) applied after the scene, before --set");
+  el->add_option("--set", ea->sets, "override a scene key: KEY=VALUE (repeatable)");
+  el->add_option("--bed", ea->bed,
+                 "start from this settled burrow bed (a .bed file of burrow dem's cache) instead of letting "
+                 "LIGGGHTS insert and settle the grains");
+  el->add_option("--stage", ea->stage, "last stage of the deck: bed (insert and settle), ip (then the initial penetration)")
+      ->check(CLI::IsMember({"bed", "ip"}));
+  el->add_option("--mesh-segments", ea->mesh_segments, "STL sectors around the probe's axis (default 48)");
+  el->add_option("--output-every", ea->output_every, "force averaging interval [steps] (default: ~400 samples over the IP)");
+  el->callback([ea]() { RunExport(*ea); });
+
+  auto* imp = app.add_subcommand("import", "Read another engine's results into burrow's summary (today: LIGGGHTS)");
+  imp->require_subcommand(1);
+  auto ia = std::make_shared<ImportArgs>();
+  auto* il = imp->add_subcommand("liggghts", "A finished run of a deck from burrow export liggghts -> summary JSON");
+  il->footer("Example: burrow import liggghts out/lig_ip --json out/lig_ip/summary.json --csv out/lig_ip/ip.csv");
+  il->add_option("DIR", ia->dir, "the deck's folder (deck.json, forces.txt, log.liggghts)")->required();
+  il->add_option("--json", ia->json, "summary JSON file ('-' for stdout)")->required();
+  il->add_option("--csv", ia->csv, "the force-depth curve (depth_m,Q_T_N,Q_S_N)");
+  il->add_option("--log", ia->log, "the LIGGGHTS log (default DIR/log.liggghts)");
+  il->callback([ia]() { RunImport(*ia); });
+}
+
+}  // namespace burrow::cli
