@@ -1,7 +1,7 @@
 # Every dependency is found as an imported target from its Debian package's CMake config
 # (or GSL's FindGSL module shipped with CMake). scripts/install-deps.sh installs them.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvodes nvecserial)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvodes arkode nvecserial)
 find_package(NLopt REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
 find_package(GSL REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev          # linear algebra (calibration Jacobians)
-  libsundials-dev        # CVODE 6.4: the cycle ODEs
+  libsundials-dev        # CVODES and ARKODE 6.4: the cycle ODEs
   libnlopt-cxx-dev       # calibration and sizing optimisers
   libgsl-dev             # root finding, special functions, quadrature, quasi-random sequences
   libgtest-dev libgmock-dev

@@ -11,4 +11,5 @@ add_library(burrow_rom
 )
 add_library(burrow::rom ALIAS burrow_rom)
 target_include_directories(burrow_rom PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(burrow_rom PUBLIC burrow::common GSL::gsl SUNDIALS::cvodes SUNDIALS::nvecserial PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(burrow_rom PUBLIC burrow::common GSL::gsl SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial
+                                 PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus)

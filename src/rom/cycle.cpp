@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <optional>
 
 #include "common/error.h"
@@ -19,6 +20,7 @@ namespace {
 // state and quadrature layout
 enum StateIndex { kUS, kVS, kUT, kVT, kDTip, kDShaft, kStates };
 enum WorkIndex { kWSE, kWTP, kWTO, kWTAE, kWSC, kWSR, kWTAC, kWorks };
+constexpr int kExplicitSize = int(kStates) + int(kWorks);  // the explicit method integrates both
 // root slots (inactive slots return 1)
 enum RootSlot { kRootC2, kRootSettle, kRootPeak, kRootGeom, kRootCapacity, kRootShaftMode, kRootTipMode, kRoots };
 
@@ -83,8 +85,12 @@ double SoilForce(const Anchor& a, double u, double relax) {
 }
 
 // [m] the wall returns to loading a hair beyond its turning point, so that the switch's root
-// function is not zero where the integrator restarts (CVODES rejects roots "at and very near" t0)
-double ReloadOffset(const Anchor& a) { return 1e-9 * a.R0; }
+// function is not zero where the integrator restarts (CVODES rejects roots "at and very near" t0).
+// 1e-7 R0 (~2 nm) is above the solver's length tolerance (atol_length 1e-10 m ~ 5e-9 R0): with
+// 1e-9 R0 the integration noise of a wall at rest crossed it, and the tip anchor switched mode
+// ~190 times in SR at 15 g (each a restart). Below u_turn + offset the unloading law is the
+// loading curve anyway (the elastic line lies above it), so only the switch moves.
+double ReloadOffset(const Anchor& a) { return 1e-7 * a.R0; }
 
 double QT(const Context& c, double d_tip) {
   const auto& rom = c.scene->rom;
@@ -119,10 +125,8 @@ Forces Evaluate(const Context& c, const double* y) {
   return f;
 }
 
-int Rhs(double /*t*/, N_Vector yv, N_Vector ydot, void* data) {
-  const Context& c = *static_cast<const Context*>(data);
-  const double* y = N_VGetArrayPointer(yv);
-  double* d = N_VGetArrayPointer(ydot);
+// dy/dt; > 0 (recoverable: the integrator retries with a smaller step) for a non-finite force
+int StateRates(const Context& c, const double* y, double* d) {
   Forces f = Evaluate(c, y);
   if (!std::isfinite(f.F_S) || !std::isfinite(f.F_T)) return 1;  // recoverable: CVODES retries smaller
   d[kUS] = c.shaft.control == Control::Held ? 0.0 : y[kVS];
@@ -137,10 +141,8 @@ int Rhs(double /*t*/, N_Vector yv, N_Vector ydot, void* data) {
   return 0;
 }
 
-int QuadRhs(double /*t*/, N_Vector yv, N_Vector qdot, void* data) {
-  const Context& c = *static_cast<const Context*>(data);
-  const double* y = N_VGetArrayPointer(yv);
-  double* q = N_VGetArrayPointer(qdot);
+// the powers that the works integrate [W]
+void WorkRates(const Context& c, const double* y, double* q) {
   Forces f = Evaluate(c, y);
   for (int i = 0; i < kWorks; ++i) q[i] = 0.0;
   double P_S = std::abs(f.F_S * y[kVS]);
@@ -163,7 +165,24 @@ int QuadRhs(double /*t*/, N_Vector yv, N_Vector qdot, void* data) {
       break;
     case Stage::TAC: q[kWTAC] = P_T; break;
   }
+}
+
+int Rhs(double /*t*/, N_Vector yv, N_Vector ydot, void* data) {
+  return StateRates(*static_cast<const Context*>(data), N_VGetArrayPointer(yv), N_VGetArrayPointer(ydot));
+}
+
+int QuadRhs(double /*t*/, N_Vector yv, N_Vector qdot, void* data) {
+  WorkRates(*static_cast<const Context*>(data), N_VGetArrayPointer(yv), N_VGetArrayPointer(qdot));
   return 0;
+}
+
+// explicit RK: one vector of the states followed by the works (ERKStep has no quadratures)
+int ErkRhs(double /*t*/, N_Vector zv, N_Vector zdot, void* data) {
+  const Context& c = *static_cast<const Context*>(data);
+  const double* z = N_VGetArrayPointer(zv);
+  double* d = N_VGetArrayPointer(zdot);
+  WorkRates(c, z, d + kStates);
+  return StateRates(c, z, d);
 }
 
 int Roots(double /*t*/, N_Vector yv, double* g, void* data) {
@@ -207,23 +226,53 @@ int Roots(double /*t*/, N_Vector yv, double* g, void* data) {
 
 // directions: C2 up, settle down, peak down, geometric criterion (up, or down for C7/C10),
 // capacity down, mode switches down
-void SetDirections(void* mem, Stage stage) {
+std::array<int, kRoots> RootDirections(Stage stage) {
   std::array<int, kRoots> dir = {1, -1, -1, 1, -1, -1, -1};
   if (stage == Stage::SC || stage == Stage::TAC) dir[kRootGeom] = -1;
-  CheckFlag(CVodeSetRootDirection(mem, dir.data()), "CVodeSetRootDirection");
+  return dir;
 }
+
+// The integration method of a mode. The cycle restarts at every force increment and switch (~25
+// times), and a BDF method restarts at order 1 with tiny steps: ~25 of the ~55 steps of an
+// increment were that ramp. A one-step explicit Runge-Kutta method (Dormand-Prince 5(4)) has no
+// ramp, but its stability bound |h lambda| < ~3.3 makes a stiff mode expensive: a force-controlled
+// wall has a fast rate c/m and a slow one K_t/c, so ~S = c^2 / (m K_t) steps per increment
+// (K_t the soil's tangent stiffness). Explicit RK therefore runs the short stages (SE, TAE, SC,
+// TAC) when every force-controlled wall has S <= kMaxExplicitStiffness (the calibrated set: S =
+// 1.1-15 at any gravity, since c^2 and K_t both scale with G); BDF runs TPO and SR (0.2-0.7 s, many
+// fast time constants long) and the rest. Measured on the calibrated scene: 2.1x fewer steps.
+enum class Method { Bdf, Explicit };
+constexpr double kMaxExplicitStiffness = 50.0;  // BDF needs ~50 steps per increment (restart ramp included)
+
+double StiffnessRatio(const Anchor& a, double u) {
+  double K_t = a.h.unloading ? a.K_el : a.curve->Stiffness(u / a.R0) / a.R0;  // [N/m]
+  return K_t > 0.0 ? a.c * a.c / (a.m * K_t) : INFINITY;
+}
+
+Method ChooseMethod(const Context& c, const double* y, bool allow_explicit) {
+  if (!allow_explicit || c.stage == Stage::TPO || c.stage == Stage::SR) return Method::Bdf;
+  bool stiff = (c.shaft.control == Control::Force && c.shaft.curve && StiffnessRatio(c.shaft, y[kUS]) > kMaxExplicitStiffness) ||
+               (c.tip.control == Control::Force && c.tip.curve && StiffnessRatio(c.tip, y[kUT]) > kMaxExplicitStiffness);
+  return stiff ? Method::Bdf : Method::Explicit;
+}
+
+// Dormand-Prince's error estimate is less conservative than BDF's: at equal tolerances the SE
+// stage end (the settle times) was 4x less accurate (9e-4 against 2e-4 relative, 1 g); at 0.1x
+// the tolerances it matches (burrow bench), for ~25 % more explicit steps.
+constexpr double kExplicitTolFactor = 0.1;
 
 class Integrator {
  public:
   Integrator(Context* ctx, const CycleOptions& o) : ctx_(ctx), opt_(o) {
-    y_.reset(N_VNew_Serial(kStates, sun_.ctx));
-    q_.reset(N_VNew_Serial(kWorks, sun_.ctx));
-    abstol_.reset(N_VNew_Serial(kStates, sun_.ctx));
+    y_ = NewVector(kStates, sun_.ctx);
+    q_ = NewVector(kWorks, sun_.ctx);
+    abstol_ = NewVector(kStates, sun_.ctx);
     N_VConst(0.0, y_.get());
     N_VConst(0.0, q_.get());
     double* at = N_VGetArrayPointer(abstol_.get());
     at[kUS] = at[kUT] = at[kDTip] = at[kDShaft] = o.atol_length;
     at[kVS] = at[kVT] = o.atol_velocity;
+    // BDF (CVODES) with the works as quadratures
     mem_.reset(CVodeCreate(CV_BDF, sun_.ctx));
     if (!mem_) throw NumericalError("CVodeCreate failed");
     CheckFlag(CVodeInit(mem_.get(), Rhs, 0.0, y_.get()), "CVodeInit");
@@ -235,10 +284,26 @@ class Integrator {
     CheckFlag(CVodeSetMaxNumSteps(mem_.get(), o.max_steps), "CVodeSetMaxNumSteps");
     CheckFlag(CVodeQuadInit(mem_.get(), QuadRhs, q_.get()), "CVodeQuadInit");
     CheckFlag(CVodeSetQuadErrCon(mem_.get(), SUNTRUE), "CVodeSetQuadErrCon");  // W_tot is 1e-3 off without it (burrow bench)
-    CheckFlag(CVodeQuadSStolerances(mem_.get(), o.rtol, 1e-9), "CVodeQuadSStolerances");
+    CheckFlag(CVodeQuadSStolerances(mem_.get(), o.rtol, kWorkAtol), "CVodeQuadSStolerances");
     CheckFlag(CVodeRootInit(mem_.get(), kRoots, Roots), "CVodeRootInit");
     CheckFlag(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
     CheckFlag(CVodeSetErrHandlerFn(mem_.get(), ErrorHandler, &last_error_), "CVodeSetErrHandlerFn");
+    // explicit RK (ERKStep) on states and works together, the works under error control as above
+    z_ = NewVector(kExplicitSize, sun_.ctx);
+    zatol_ = NewVector(kExplicitSize, sun_.ctx);
+    N_VConst(0.0, z_.get());
+    double* zat = N_VGetArrayPointer(zatol_.get());
+    for (int i = 0; i < kStates; ++i) zat[i] = kExplicitTolFactor * at[i];
+    for (int i = 0; i < kWorks; ++i) zat[kStates + i] = kExplicitTolFactor * kWorkAtol;
+    erk_.reset(ERKStepCreate(ErkRhs, 0.0, z_.get(), sun_.ctx));
+    if (!erk_) throw NumericalError("ERKStepCreate failed");
+    CheckArkFlag(ERKStepSVtolerances(erk_.get(), kExplicitTolFactor * o.rtol, zatol_.get()), "ERKStepSVtolerances");
+    CheckArkFlag(ERKStepSetTableNum(erk_.get(), ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
+    CheckArkFlag(ERKStepSetUserData(erk_.get(), ctx_), "ERKStepSetUserData");
+    CheckArkFlag(ERKStepSetMaxNumSteps(erk_.get(), o.max_steps), "ERKStepSetMaxNumSteps");
+    CheckArkFlag(ERKStepRootInit(erk_.get(), kRoots, Roots), "ERKStepRootInit");
+    CheckArkFlag(ERKStepSetNoInactiveRootWarn(erk_.get()), "ERKStepSetNoInactiveRootWarn");
+    CheckArkFlag(ERKStepSetErrHandlerFn(erk_.get(), ErrorHandler, &last_error_), "ERKStepSetErrHandlerFn");
   }
 
   const std::string& last_error() const { return last_error_; }
@@ -247,9 +312,21 @@ class Integrator {
   double t() const { return t_; }
   const double* works() { return N_VGetArrayPointer(q_.get()); }
 
-  // restarts after a mode change at the current time and state (works carry on)
+  // restarts after a mode change at the current time and state (works carry on), with the
+  // method the new mode calls for
   void Restart() {
     Accumulate();
+    method_ = ChooseMethod(*ctx_, y(), opt_.allow_explicit);
+    std::array<int, kRoots> dir = RootDirections(ctx_->stage);
+    if (method_ == Method::Explicit) {
+      // a one-step method needs no history: it starts from the state and its last step size
+      double* z = N_VGetArrayPointer(z_.get());
+      std::memcpy(z, y(), sizeof(double) * kStates);
+      std::memcpy(z + kStates, works(), sizeof(double) * kWorks);
+      CheckArkFlag(ERKStepReset(erk_.get(), t_, z_.get()), "ERKStepReset");
+      CheckArkFlag(ERKStepSetRootDirection(erk_.get(), dir.data()), "ERKStepSetRootDirection");
+      return;
+    }
     // start from the last step size rather than CVODES' tiny default: restarts are frequent (every
     // increment and every switch) and the error test shrinks a step that is too bold
     double h = 0.0;
@@ -257,12 +334,28 @@ class Integrator {
     CheckFlag(CVodeReInit(mem_.get(), t_, y_.get()), "CVodeReInit");
     if (h > 0.0) CheckFlag(CVodeSetInitStep(mem_.get(), 0.5 * h), "CVodeSetInitStep");
     CheckFlag(CVodeQuadReInit(mem_.get(), q_.get()), "CVodeQuadReInit");
-    SetDirections(mem_.get(), ctx_->stage);
+    CheckFlag(CVodeSetRootDirection(mem_.get(), dir.data()), "CVodeSetRootDirection");
   }
 
-  // integrates towards t_out; returns CV_ROOT_RETURN (roots in `found`), CV_SUCCESS, or a failure flag
+  // integrates towards t_out; returns CV_ROOT_RETURN (roots in `found`), CV_SUCCESS, or a failure
+  // flag (a CVODES or ARKODE flag: FlagName names it)
   int Advance(double t_out, std::array<int, kRoots>& found) {
     double t_reached = t_;
+    if (method_ == Method::Explicit) {
+      int flag = ERKStepEvolve(erk_.get(), t_out, z_.get(), &t_reached, ARK_NORMAL);
+      if (flag >= 0) {
+        t_ = t_reached;
+        const double* z = N_VGetArrayPointer(z_.get());
+        std::memcpy(y(), z, sizeof(double) * kStates);
+        std::memcpy(N_VGetArrayPointer(q_.get()), z + kStates, sizeof(double) * kWorks);
+      }
+      if (flag == ARK_ROOT_RETURN) {
+        CheckArkFlag(ERKStepGetRootInfo(erk_.get(), found.data()), "ERKStepGetRootInfo");
+        ++stats_.root_events;
+        return CV_ROOT_RETURN;
+      }
+      return flag >= 0 ? CV_SUCCESS : flag;
+    }
     int flag = CVode(mem_.get(), t_out, y_.get(), &t_reached, CV_NORMAL);
     if (flag >= 0) {
       t_ = t_reached;
@@ -276,18 +369,33 @@ class Integrator {
     return flag;
   }
 
+  // "CVODES CV_CONV_FAILURE" or "ARKODE ARK_ERR_FAILURE" for a failure flag of Advance
+  std::string FlagName(int flag) const {
+    return method_ == Method::Explicit ? "ARKODE " + ArkodeFlagName(flag) : "CVODES " + CvodeFlagName(flag);
+  }
+
   // counters so far: those banked at restarts plus the current segment's (idempotent)
   SolverStats Stats() {
     SolverStats banked = stats_;
+    long erk[3] = {erk_steps_, erk_rhs_, erk_fails_};
     Accumulate();
     SolverStats total = stats_;
     stats_ = banked;
+    erk_steps_ = erk[0], erk_rhs_ = erk[1], erk_fails_ = erk[2];
     return total;
   }
 
  private:
+  // banks the current segment's counters (CVODES resets its counters at CVodeReInit, ERKStep's
+  // run on across resets)
   void Accumulate() {
     long v = 0;
+    if (method_ == Method::Explicit) {
+      ERKStepGetNumSteps(erk_.get(), &v), stats_.steps += v - erk_steps_, erk_steps_ = v;
+      ERKStepGetNumRhsEvals(erk_.get(), &v), stats_.rhs_evals += v - erk_rhs_, erk_rhs_ = v;
+      ERKStepGetNumErrTestFails(erk_.get(), &v), stats_.error_test_fails += v - erk_fails_, erk_fails_ = v;
+      return;
+    }
     CVodeGetNumSteps(mem_.get(), &v), stats_.steps += v;
     CVodeGetNumRhsEvals(mem_.get(), &v), stats_.rhs_evals += v;
     CVodeGetNumJacEvals(mem_.get(), &v), stats_.jac_evals += v;
@@ -295,21 +403,26 @@ class Integrator {
     CVodeGetNumNonlinSolvConvFails(mem_.get(), &v), stats_.nonlinear_fails += v;
   }
 
-  // library code never prints: CVODES messages are kept for the run summary
+  // library code never prints: SUNDIALS messages are kept for the run summary
   static void ErrorHandler(int /*code*/, const char* module, const char* function, char* msg, void* data) {
     *static_cast<std::string*>(data) = std::string(module) + " " + function + ": " + msg;
   }
+
+  static constexpr double kWorkAtol = 1e-9;  // [J] absolute tolerance on the works
 
   std::string last_error_;
   SundialsContext sun_;
   Context* ctx_;
   CycleOptions opt_;
-  NVectorPtr y_, q_, abstol_;
+  NVectorPtr y_, q_, abstol_, z_, zatol_;
   MatrixPtr A_;
   LinSolPtr LS_;
   CvodePtr mem_;
+  ErkPtr erk_;
+  Method method_ = Method::Bdf;
   double t_ = 0.0;
   SolverStats stats_;
+  long erk_steps_ = 0, erk_rhs_ = 0, erk_fails_ = 0;  // ERKStep's counters when last banked
 };
 
 // mass, damping and unloading stiffness of an anchor wall from its curve
@@ -476,7 +589,7 @@ RunSummary RunCycles(const Scene& scene, const CycleOptions& options, const Cycl
           std::array<int, kRoots> found{};
           int flag = integ.Advance(t_out, found);
           if (flag < 0)
-            return "solver_failure: CVODES " + CvodeFlagName(flag) + " in " + StageName(c.stage) + " of cycle " +
+            return "solver_failure: " + integ.FlagName(flag) + " in " + StageName(c.stage) + " of cycle " +
                    std::to_string(cycle) + " at t = " + FormatValue(integ.t()) + " s (" + integ.last_error() + ")";
           if (flag == CV_ROOT_RETURN) {
             // hysteresis switches first: they change the force law, not the stage

@@ -9,7 +9,9 @@
 //   m_eff dv/dt = F_app - F_soil - c v.
 // Each stage (and each force increment) is a mode; the criteria C1-C10, the increment settling
 // (v < settle_velocity after the velocity peak) and the loading/unloading switches are root
-// functions; CVodeReInit restarts the integrator at every mode change.
+// functions; the integrator restarts at every mode change: BDF (CVODES) for the long, stiff stages
+// TPO and SR, explicit Runge-Kutta (ARKODE ERKStep, Dormand-Prince 5(4)) for the short ones where
+// the force-controlled walls are not stiff (cycle.cpp, ChooseMethod; docs/model.md, sec. 4).
 #pragma once
 
 #include <functional>
@@ -25,7 +27,9 @@ struct CycleOptions {
   /// [m/s] absolute tolerance on velocities: 0.1 % of the 1e-3 m/s settling velocity (1e-8 costs
   /// 25 % more steps for a 1e-5 relative change of W_tot; bench/results/rom_bench.txt)
   double atol_velocity = 1e-6;
-  long max_steps = 200000;       ///< [-] CVODES steps per stage before giving up
+  /// explicit Runge-Kutta for the non-stiff stages (false: BDF throughout, the former solver)
+  bool allow_explicit = true;
+  long max_steps = 200000;       ///< [-] integrator steps per stage before giving up
   double max_stage_time = 60.0;  ///< [s] simulated time per stage before giving up ("timeout")
   double record_interval = 0.0;  ///< [s] time-series sample spacing (0: no time series)
 };
