@@ -192,6 +192,11 @@ void RunExport(const ExportArgs& a) {
       {"files", files}};
 
   EnsureDirectory(a.out);
+  // the outputs of an earlier deck in this folder would be read as this one's
+  for (const char* stale : {"forces.txt", "log.liggghts", "bed_settled.data"}) {
+    std::error_code ec;
+    fs::remove(a.out + "/" + stale, ec);
+  }
   if (!deck.parts.empty()) EnsureDirectory(a.out + "/meshes");
   for (const auto& f : deck.files) WriteFileAtomic(a.out + "/" + f.path, f.text);
   WriteFileAtomic(a.out + "/deck.json", manifest.dump(2) + "\n");

@@ -85,11 +85,12 @@ TEST(LiggghtsRoundTrip, ConeForceAgreesWithBurrowsDem) {
   EXPECT_NEAR(lj["ip"]["depth"].get<double>(), depth, 2e-4);  // the last window ends within its travel
 
   // The comparison. The work of the push (the mean force over the 25 mm) is the least noisy measure:
-  // three burrow beds of different seeds gave 0.0454-0.0457 J. The mean Q_T over each half of the
-  // depth fluctuates more (force chains through a few grains under a 12 mm cone): up to 15 % between
-  // those beds. Both engines start from the same bed, but LIGGGHTS without its tangential history
-  // (a data file cannot carry it), with faceted meshes and its own tangential dashpot, so they
-  // drift apart; measured differences and the bands' reasons: docs/liggghts.md.
+  // three burrow beds of different seeds gave 0.0454-0.0457 J, small perturbations of one run (96
+  // mesh sectors, the bed's tangential history kept) move it by 4-9 %. The mean Q_T over each half
+  // of the depth fluctuates more (force chains through a few grains under a 12 mm cone): up to 15 %
+  // between the seeds. Both engines start from the same grains without tangential history; faceted
+  // meshes and LIGGGHTS' own tangential dashpot make them drift apart. Measured differences and the
+  // bands' reasons: docs/liggghts.md.
   const double W_b = bj["ip"]["work"], W_l = lj["ip"]["work"];
   const Curve cb = ReadCurve(own / "ip.csv"), cl = ReadCurve(deck / "ip.csv");
   const double h = 0.5 * depth;
