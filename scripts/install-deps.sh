@@ -17,7 +17,7 @@ packages=(
   nlohmann-json3-dev     # summary JSON
   libomp-dev             # OpenMP runtime headers for clang builds (gcc ships libgomp)
   gnuplot-nox            # figures (PNG via pngcairo, SVG)
-  liggghts openmpi-bin   # LIGGGHTS 3.8 + mpirun: the DEM speed comparison (bench/liggghts_compare.sh)
+  liggghts openmpi-bin   # LIGGGHTS 3.8 + mpirun: the DEM speed comparison, burrow export liggghts and its CTest round trip
 )
 
 missing=()

@@ -75,9 +75,13 @@ std::string SlurmTime(double hours) {
 
 std::string ReadmeText(const ExportArgs& a, const Scene& sc, const LiggghtsDeck& deck, const Cost& cost) {
   std::ostringstream r;
+  std::string cmd = "burrow export liggghts " + a.scene;
+  for (const auto& p : a.params) cmd += " --params " + p;
+  for (const auto& s : a.sets) cmd += " --set " + s;
+  if (!a.bed.empty()) cmd += " --bed " + a.bed;
+  cmd += " --stage " + a.stage + " --out " + a.out;
   r << "# LIGGGHTS deck: " << sc.title << "\n\n"
-    << "Written by `burrow export liggghts " << a.scene << " --out " << a.out
-    << (a.bed.empty() ? "" : " --bed " + a.bed) << "` (stage " << a.stage << "; docs/liggghts.md in burrow).\n\n"
+    << "Written by `" << cmd << "` (every resolved scene key in scene.toml; docs/liggghts.md in burrow).\n\n"
     << "| | |\n|---|---|\n"
     << "| grains | " << deck.particles << (a.bed.empty() ? " (inserted and settled by the deck)" : " (burrow's settled bed, bed.data)") << " |\n"
     << "| gravity | " << FormatValue(sc.gravity.g) << " m/s2 (N = " << FormatValue(sc.gravity.N) << ") |\n"
