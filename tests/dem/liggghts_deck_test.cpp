@@ -1,0 +1,124 @@
+// The LIGGGHTS deck writer (dem_reference/liggghts_deck.h): the data file holds every grain with
+// its exact values, the physics block writes burrow's pair mixing, walls LIGGGHTS has no primitive
+// for are refused, and a scene's deck has the zones, settling phases and meshes of burrow's set-up.
+#include "dem_reference/liggghts_deck.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+#include "common/scene.h"
+
+namespace {
+
+using namespace burrow;
+using namespace burrow::dem;
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(LiggghtsDeck, DataFileHoldsEveryGrainExactly) {
+  DemSpec spec;
+  spec.r_min = 1e-3, spec.r_max = 2e-3;
+  DemModel m = BuildDemModel(spec);
+  DemState s;
+  AddParticle(m, s, 0.1, -0.2, 0.3, 1.5e-3, 0.01, 0.02, -1.0 / 3.0);
+  AddParticle(m, s, 0.0, 0.0, 0.01, 1e-3);
+  LiggghtsBox box;
+  box.lo[2] = -0.01, box.hi[0] = box.hi[1] = box.hi[2] = 1.0;
+  const std::string d = LiggghtsDataFile(s, 2650.0, box, "test");
+  EXPECT_NE(d.find("2 atoms\n3 atom types\n"), std::string::npos);
+  EXPECT_NE(d.find("-0.01 1 zlo zhi"), std::string::npos);
+  // id type diameter density x y z, numbers that read back to the same doubles
+  std::istringstream atoms(d.substr(d.find("Atoms\n\n") + 7));
+  int id, type;
+  double dia, rho, x, y, z;
+  atoms >> id >> type >> dia >> rho >> x >> y >> z;
+  EXPECT_EQ(id, 1);
+  EXPECT_EQ(type, 1);
+  EXPECT_EQ(dia, 2.0 * s.radius[0]);
+  EXPECT_EQ(rho, 2650.0);
+  EXPECT_EQ(x, s.x[0]);
+  EXPECT_EQ(y, s.y[0]);
+  EXPECT_EQ(z, s.z[0]);
+  std::istringstream vel(d.substr(d.find("Velocities\n\n") + 12));
+  double vx, vy, vz;
+  vel >> id >> vx >> vy >> vz;
+  EXPECT_EQ(vz, s.vz[0]);  // -1/3 exactly
+}
+
+TEST(LiggghtsDeck, PhysicsBlockWritesBurrowsPairMixingAndWalls) {
+  DemSpec spec;  // sand grains mu 0.275, steel walls mu 0.35, probe mu 0.35
+  spec.grain.restitution = 0.4, spec.wall.restitution = 0.9;
+  spec.planes.push_back(PlaneWall{{0, 0, 0.002}, {0, 0, 1}});
+  spec.cylinders.push_back(CylinderWall{0.0, 0.0, 0.05});
+  DemModel m = BuildDemModel(spec);
+  const std::string p = LiggghtsPhysics(m, 0.1);
+  // friction: grain-grain the given 0.1, grain-wall and grain-probe min(0.275, 0.35) = contact.h's
+  EXPECT_NE(p.find("coefficientFriction peratomtypepair 3 0.1 0.275 0.275 0.275 0.35 0.35 0.275 0.35 0.35\n"),
+            std::string::npos)
+      << p;
+  // restitution: sqrt(e_i e_j), the same constant MakeWallPair damps with
+  const double e_gw = std::sqrt(0.4 * 0.9);
+  EXPECT_NE(p.find("coefficientRestitution peratomtypepair 3 " + FormatValue(std::sqrt(0.4 * 0.4)) + " " +
+                   FormatValue(e_gw) + " "),
+            std::string::npos)
+      << p;
+  EXPECT_NE(p.find("youngsModulus peratomtype " + FormatValue(m.spec.grain.youngs_modulus)), std::string::npos);
+  EXPECT_NE(p.find("timestep " + FormatValue(m.dt) + "\n"), std::string::npos);
+  EXPECT_NE(p.find("neighbor " + FormatValue(m.skin) + " bin"), std::string::npos);
+  EXPECT_NE(p.find("primitive type 2 zplane 0.002 limitForce on"), std::string::npos);
+  EXPECT_NE(p.find("primitive type 2 zcylinder 0.05 0 0 limitForce on"), std::string::npos);
+  EXPECT_NE(p.find("fix gravity all gravity 9.81 vector 0 0 -1"), std::string::npos);
+  EXPECT_EQ(LiggghtsIntegrator(m, 0.0), "fix integrate all nve/sphere\n");  // free rotation
+  spec.rotation_free = false;
+  DemModel r = BuildDemModel(spec);
+  EXPECT_EQ(LiggghtsIntegrator(r, 0.0), "fix integrate all nve\n");
+  EXPECT_EQ(LiggghtsIntegrator(r, 0.5), "fix integrate all nve/limit absolute " + FormatValue(0.5 * r.dt) + "\n");
+  // a tilted plane has no LIGGGHTS primitive
+  spec.planes.push_back(PlaneWall{{0, 0, 0}, {0, 0.6, 0.8}});
+  EXPECT_THROW(LiggghtsPhysics(BuildDemModel(spec), 0.1), InputError);
+}
+
+TEST(LiggghtsDeck, SceneDeckHasTheZonesPhasesMeshesAndTheIpSteps) {
+  LoadedScene L = LoadSceneFromString("[dem]\nzone_radii = [0.5, 1.0]\nzone_scales = [20, 30]\nchamber_scale = 0.05\n"
+                                      "stiffness_scale = 1e-3\nsize_ratio = 1.2\ninsertion_fraction = 0.3\n"
+                                      "[probe]\ncone_diameter = 0.006\nshaft_diameter = 0.0065\nshaft_length = 0.005\n"
+                                      "neck_length = 0.001\ntip_length = 0.005\n[ip]\ndepth = 0.018\nvelocity = 0.4\n",
+                                      "test");
+  const BedSetup setup = MakeBedSetup(L.scene);
+  LiggghtsExportOptions o;
+  const LiggghtsDeck deck = MakeLiggghtsDeck(L.scene, setup, o);
+  ASSERT_EQ(deck.files.front().path, "in.burrow");
+  const std::string& d = deck.files.front().text;
+  EXPECT_EQ(deck.particles, setup.total_particles());
+  EXPECT_EQ(Count(d, "insert/pack"), 2);
+  for (const auto& z : setup.zones) EXPECT_NE(d.find("particles_in_region " + std::to_string(z.count)), std::string::npos);
+  EXPECT_EQ(Count(d, "particletemplate/sphere"), 10);  // five sizes per zone
+  EXPECT_NE(d.find("# phase 1: the reduced grain friction dem.settle_friction = 0.1"), std::string::npos);
+  EXPECT_NE(d.find("unfix m_friction\nfix m_friction all property/global coefficientFriction peratomtypepair 3 0.275"),
+            std::string::npos);
+  EXPECT_EQ(deck.parts, (std::vector<std::string>{"shaft", "neck", "tip", "cone"}));
+  EXPECT_EQ(deck.files.size(), 1u + 4u);  // the deck and four meshes, no data file
+  // ceil((1 mm + ip.depth) / v / dt) steps, about 400 output windows
+  EXPECT_EQ(deck.ip_steps, std::int64_t(std::ceil((1e-3 + 0.018) / 0.4 / deck.dt)));
+  EXPECT_EQ(deck.output_every, int(deck.ip_steps / 400));
+  // the box holds the cloud and the probe above it
+  EXPECT_GE(deck.box.hi[2], deck.cloud_height + 1e-3 + deck.probe_length);
+  EXPECT_DOUBLE_EQ(deck.probe_length, 0.003 / std::tan(M_PI / 6.0) + 0.005 + 0.001 + 0.005);
+  // the bed-only deck stops after settling and keeps the bed
+  o.stage = "bed";
+  const LiggghtsDeck bed = MakeLiggghtsDeck(L.scene, setup, o);
+  EXPECT_NE(bed.files.front().text.find("write_data bed_settled.data"), std::string::npos);
+  EXPECT_EQ(bed.files.front().text.find("mesh/surface"), std::string::npos);
+  EXPECT_EQ(bed.ip_steps, 0);
+  o.stage = "cycle";
+  EXPECT_THROW(MakeLiggghtsDeck(L.scene, setup, o), InputError);
+}
+
+}  // namespace
