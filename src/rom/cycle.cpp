@@ -126,8 +126,7 @@ Forces Evaluate(const Context& c, const double* y) {
 }
 
 // dy/dt; > 0 (recoverable: the integrator retries with a smaller step) for a non-finite force
-int StateRates(const Context& c, const double* y, double* d) {
-  Forces f = Evaluate(c, y);
+int StateRates(const Context& c, const Forces& f, const double* y, double* d) {
   if (!std::isfinite(f.F_S) || !std::isfinite(f.F_T)) return 1;  // recoverable: CVODES retries smaller
   d[kUS] = c.shaft.control == Control::Held ? 0.0 : y[kVS];
   d[kVS] = f.a_S;
@@ -142,8 +141,7 @@ int StateRates(const Context& c, const double* y, double* d) {
 }
 
 // the powers that the works integrate [W]
-void WorkRates(const Context& c, const double* y, double* q) {
-  Forces f = Evaluate(c, y);
+void WorkRates(const Context& c, const Forces& f, const double* y, double* q) {
   for (int i = 0; i < kWorks; ++i) q[i] = 0.0;
   double P_S = std::abs(f.F_S * y[kVS]);
   double P_T = std::abs(f.F_T * y[kVT]);
@@ -168,11 +166,15 @@ void WorkRates(const Context& c, const double* y, double* q) {
 }
 
 int Rhs(double /*t*/, N_Vector yv, N_Vector ydot, void* data) {
-  return StateRates(*static_cast<const Context*>(data), N_VGetArrayPointer(yv), N_VGetArrayPointer(ydot));
+  const Context& c = *static_cast<const Context*>(data);
+  const double* y = N_VGetArrayPointer(yv);
+  return StateRates(c, Evaluate(c, y), y, N_VGetArrayPointer(ydot));
 }
 
 int QuadRhs(double /*t*/, N_Vector yv, N_Vector qdot, void* data) {
-  WorkRates(*static_cast<const Context*>(data), N_VGetArrayPointer(yv), N_VGetArrayPointer(qdot));
+  const Context& c = *static_cast<const Context*>(data);
+  const double* y = N_VGetArrayPointer(yv);
+  WorkRates(c, Evaluate(c, y), y, N_VGetArrayPointer(qdot));
   return 0;
 }
 
@@ -181,8 +183,9 @@ int ErkRhs(double /*t*/, N_Vector zv, N_Vector zdot, void* data) {
   const Context& c = *static_cast<const Context*>(data);
   const double* z = N_VGetArrayPointer(zv);
   double* d = N_VGetArrayPointer(zdot);
-  WorkRates(c, z, d + kStates);
-  return StateRates(c, z, d);
+  Forces f = Evaluate(c, z);
+  WorkRates(c, f, z, d + kStates);
+  return StateRates(c, f, z, d);
 }
 
 int Roots(double /*t*/, N_Vector yv, double* g, void* data) {
@@ -256,10 +259,11 @@ Method ChooseMethod(const Context& c, const double* y, bool allow_explicit) {
   return stiff ? Method::Bdf : Method::Explicit;
 }
 
-// Dormand-Prince's error estimate is less conservative than BDF's: at equal tolerances the SE
-// stage end (the settle times) was 4x less accurate (9e-4 against 2e-4 relative, 1 g); at 0.1x
-// the tolerances it matches (burrow bench), for ~25 % more explicit steps.
-constexpr double kExplicitTolFactor = 0.1;
+// Dormand-Prince's error estimate is less conservative than BDF's: at equal tolerances the end of
+// SE (the settle times) was 4x less accurate (9e-4 against 2e-4 relative to a tight solution,
+// 1/6-15 g); at 0.2x the tolerances every stage quantity is within 1.7e-4 (0.3x: 3e-4), for
+// 1.1-1.3x the steps.
+constexpr double kExplicitTolFactor = 0.2;
 
 class Integrator {
  public:

@@ -43,12 +43,18 @@ booleantype InvTest(N_Vector x, N_Vector z) {
 }
 // z = sum_i c_i X_i; X[0] may be z
 int LinearCombination(int n, double* c, N_Vector* X, N_Vector z) {
-  Array out = Data(z);
-  if (X[0] == z) out *= c[0];
-  else out = c[0] * Data(X[0]);
-  for (int i = 1; i < n; ++i) out += c[i] * Data(X[i]);
+  const sunindextype len = NV_LENGTH_S(z);
+  double* out = NV_DATA_S(z);
+  const double* x0 = NV_DATA_S(X[0]);
+  for (sunindextype j = 0; j < len; ++j) out[j] = c[0] * x0[j];
+  for (int i = 1; i < n; ++i) {
+    const double* xi = NV_DATA_S(X[i]);
+    const double ci = c[i];
+    for (sunindextype j = 0; j < len; ++j) out[j] += ci * xi[j];
+  }
   return 0;
 }
+
 // Z_i = a_i x + Y_i; Y_i may be Z_i
 int ScaleAddMulti(int n, double* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
   for (int i = 0; i < n; ++i) Data(Z[i]) = a[i] * Data(x) + Data(Y[i]);
