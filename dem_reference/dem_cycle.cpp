@@ -360,6 +360,35 @@ ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorksp
   return drv.out;
 }
 
+std::string OverlapReport(const DemState& s, const std::vector<ProbePart>& parts) {
+  std::string out;
+  char buf[160];
+  for (const auto& part : parts) {
+    double worst = 0.0, z = 0.0;
+    for (int i = 0; i < s.size(); ++i) {
+      PartContact pc;
+      const size_t k = size_t(i);
+      if (SpherePartContact(part, s.x[k], s.y[k], s.z[k], s.radius[k], pc) && pc.delta / s.radius[k] > worst)
+        worst = pc.delta / s.radius[k], z = s.z[k];
+    }
+    std::snprintf(buf, sizeof buf, "%s%s %.4f at z %.4f m", out.empty() ? "" : "; ", ProbePartName(part.kind), worst, z);
+    out += buf;
+  }
+  double worst = 0.0, z = 0.0;
+  const auto& c = s.contacts;
+  if (c.offset.size() == size_t(s.size()) + 1)
+    for (int i = 0; i < s.size(); ++i)
+      for (int e = c.offset[size_t(i)]; e < c.offset[size_t(i) + 1]; ++e) {
+        const size_t a = size_t(i), b = size_t(c.j[size_t(e)]);
+        const double dx = s.x[a] - s.x[b], dy = s.y[a] - s.y[b], dz = s.z[a] - s.z[b];
+        const double delta = s.radius[a] + s.radius[b] - std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double ratio = delta / std::min(s.radius[a], s.radius[b]);
+        if (ratio > worst) worst = ratio, z = 0.5 * (s.z[a] + s.z[b]);
+      }
+  std::snprintf(buf, sizeof buf, "; grain-grain %.4f at z %.4f m", worst, z);
+  return out + buf;
+}
+
 void RemoveParticles(DemState& s, const std::vector<char>& remove) {
   BURROW_ASSERT(remove.size() == size_t(s.size()), "RemoveParticles: flag count != particle count");
   size_t k = 0;

@@ -156,6 +156,11 @@ struct WishedInPlace {
 WishedInPlace InstallProbeInPlace(const DemModel& model, DemState& state, DemWorkspace& ws, const ProbeDimensions& d,
                                   const ProbePose& pose, double ke_ratio_stop, std::int64_t max_steps, int threads);
 
+/// Where the largest overlaps are (for a run stopped on the overlap limit): the largest overlap /
+/// radius of a grain with each probe part and between two grains (contact list), with the height
+/// of the grain, e.g. "cone 0.0501 at z 0.118 m; tip 0.012 ...; grain-grain 0.031 at z ...".
+std::string OverlapReport(const DemState& state, const std::vector<ProbePart>& parts);
+
 /// Removes the particles whose flag is set (keeps the order of the others; contacts invalidated).
 void RemoveParticles(DemState& state, const std::vector<char>& remove);
 

@@ -352,6 +352,14 @@ bool IpStage(DemContext& c) {
   const DemArgs& a = c.args;
   auto t0 = std::chrono::steady_clock::now();
   DemSpec spec = PhaseModel(c.setup, 2).spec;
+  if (sc.dem.probe_stiffness_scale > 0.0) {  // stiffer (or softer) grains and walls once the probe moves
+    const DemSceneSpec& d = sc.dem;
+    const double Gs = d.probe_stiffness_scale;
+    spec.grain = MaterialFromShearModulus(d.grain_shear_modulus * Gs, d.grain_poisson, sc.soil.particle_density,
+                                          d.restitution, sc.soil.friction);
+    spec.wall = MaterialFromShearModulus(d.wall_shear_modulus * Gs, d.wall_poisson, 8050.0, d.restitution,
+                                         d.wall_friction);
+  }
   spec.probe = spec.wall;
   spec.probe.friction = sc.probe.friction;
   c.probe_model = std::make_unique<DemModel>(BuildDemModel(spec));
@@ -528,7 +536,8 @@ bool CycleStage(DemContext& c) {
   if (!m.finished()) {
     out.status = g_dem_stop ? "interrupted" : "dem_failure";
     out.message = g_dem_stop ? "interrupted (SIGINT/SIGTERM) in " + std::string(StageName(m.stage()))
-                             : "the DEM stopped in " + std::string(StageName(m.stage())) + ": " + r.BriefReport();
+                             : "the DEM stopped in " + std::string(StageName(m.stage())) + ": " + r.BriefReport() +
+                                   "; largest overlaps / radius: " + OverlapReport(st, m.probe().parts());
   }
   out.ip = c.ip;
   out.F_S_r_peak = peak.F_peak, out.F_S_r_target = m.F_S_r_target(), out.F_Tcyl_r_target = m.F_Tcyl_r_target();

@@ -273,6 +273,10 @@ std::vector<ParamDef> BuildTable() {
              "how the probe gets to ip.depth before the cycle: pushed (the initial penetration) or wished in place "
              "(grains overlapping the closed probe removed, the bed settled around it; skips the IP)",
              TEXT(dem.probe_install)),
+      Real("dem.probe_stiffness_scale", "-", 1.0, 0.0, 0.0, false, 1.0, false,
+           "G_scale of grains and walls while the probe moves (IP, cycle); the bed settles with "
+           "dem.stiffness_scale (0: the same). Stiffer grains keep overlaps small where the probe jams them",
+           REAL(dem.probe_stiffness_scale)),
       Real("dem.peak_expansion", "-", 1.0, 0.25, 0.0, true, 5.0, false,
            "ER_S at which the constant-velocity expansion that gives F_S,r,peak stops", REAL(dem.peak_expansion)),
       Real("dem.load_filter_time", "s", 1.0, 0.002, 0.0, false, 10.0, false,

@@ -150,3 +150,52 @@ TEST(DemCli, IpStageWritesForcesAgainstDepth) {
   EXPECT_NE(bad.err.find("ip.depth = 0.05"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(out2));
 }
+
+// the cycle stage: the probe wished in place in the tiny bed runs the six stages and answers with
+// the ROM's summary (stages, criteria, targets, works) and time series
+TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
+  fs::path dir = TempDir("tiny_cycle");
+  fs::create_directories(dir);
+  const fs::path scene = dir / "tiny.toml", cache = dir / "cache", out = dir / "out";
+  std::ofstream(scene) << kTinyProbeScene;
+  auto r = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
+                  " --threads 1 --no-plots --stage cycle --set dem.probe_install=wished_in_place"
+                  " --set cycle.advance_max=0.3 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(j["engine"], "dem");
+  EXPECT_EQ(j["install"]["method"], "wished_in_place");
+  EXPECT_GT(j["install"]["removed_grains"].get<int>(), 0);
+  const double peak = j["peak_test"]["F_S_r_peak"];
+  EXPECT_GT(peak, 0.0);
+  EXPECT_NEAR(j["F_S_r_target"].get<double>(), 0.8 * peak, 1e-12 * peak);
+  const auto& stages = j["stages"];
+  ASSERT_GE(stages.size(), 1u) << j.dump(1);
+  const std::vector<std::string> names = {"SE", "TPO", "TAE", "SC", "SR", "TAC"};
+  double work = 0.0;
+  for (size_t k = 0; k < stages.size(); ++k) {
+    EXPECT_EQ(stages[k]["name"], names[k]);
+    const std::string end = stages[k]["end"];
+    EXPECT_FALSE(end.empty());
+    work += stages[k]["work"].get<double>();
+  }
+  if (j["status"] == "ok") {
+    ASSERT_EQ(stages.size(), 6u);
+    EXPECT_TRUE(stages[0]["end"] == "C1" || stages[0]["end"] == "C2");
+    EXPECT_TRUE(stages[1]["end"] == "C2" || stages[1]["end"] == "C3" || stages[1]["end"] == "C4");
+    EXPECT_EQ(stages[3]["end"], "C7");
+    EXPECT_EQ(stages[4]["end"], "C8");
+    EXPECT_EQ(stages[5]["end"], "C10");
+    EXPECT_EQ(j["cycles_completed"], 1);
+  }
+  EXPECT_NEAR(work, j["work"]["W_tot"].get<double>(), 1e-9 * std::max(1.0, work)) << j["work"].dump();
+  EXPECT_NE(r.out.find("F_S,r[N]"), std::string::npos) << r.out;  // the stage table
+  std::ifstream ts(out / "timeseries.csv");
+  std::string header, row;
+  std::getline(ts, header);
+  EXPECT_EQ(header, "t_s,cycle,stage,ER_S,ER_T,v_S_m_s,v_T_m_s,z_tip_m,z_shaft_m,F_S_r_N,F_Tcyl_r_N,Q_T_N,Q_S_N,F_x_N,W_tot_J");
+  int rows = 0;
+  for (; std::getline(ts, row); ++rows) EXPECT_EQ(row.find("nan"), std::string::npos) << row;
+  EXPECT_GT(rows, 10);
+  EXPECT_TRUE(fs::exists(out / "peak_test.csv"));
+}

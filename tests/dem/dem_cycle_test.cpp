@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "dem_reference/bed_prepare.h"
 #include "dem_reference/dem_cycle.h"
 
 namespace burrow::dem {
@@ -210,6 +211,26 @@ TEST(DimensionsOf, ConvertsTheScenesConeAngleToDegrees) {
   ProbeDimensions d = DimensionsOf(p);
   EXPECT_NEAR(d.cone_angle, 60.0, 1e-12);
   EXPECT_NEAR(ConeHeight(d), 0.0178 * std::sqrt(3.0), 1e-12);  // R_c / tan 30 deg
+}
+
+// the shipped scenes: the full-size one has the study's order of grains (104,320 there; 69,582 here:
+// the study's grading within a zone is not given, ours is uniform with d_max / d_min = 1.5 around
+// n d50, docs/dem_cycle.md); the compact one ~10^4
+TEST(DemScenes, FullSizeSceneHasTheStudysParticleCountAndTheCompactOneIsSmall) {
+  const std::string dir = std::string(BURROW_SOURCE_DIR) + "/scenes/";
+  BedSetup full = MakeBedSetup(LoadScene(dir + "dem_paper.toml").scene);
+  EXPECT_GT(full.total_particles(), 0.5 * 104320);
+  EXPECT_LT(full.total_particles(), 1.5 * 104320);
+  EXPECT_EQ(full.zones.size(), 5u);
+  LoadedScene compact = LoadScene(dir + "dem_cycle.toml");
+  BedSetup small = MakeBedSetup(compact.scene);
+  EXPECT_LT(small.total_particles(), 12000);
+  EXPECT_EQ(compact.scene.dem.probe_install, "wished_in_place");
+  // the whole probe is embedded at ip.depth and the cone stays above the floor after its advance
+  const ProbeDimensions d = DimensionsOf(compact.scene.probe);
+  const double length = d.shaft_length + d.neck_length + d.tip_length + ConeHeight(d);
+  EXPECT_GE(compact.scene.ip.depth, length);
+  EXPECT_LT(compact.scene.ip.depth + compact.scene.cycle.advance_max * 2 * d.cone_radius, small.bed_height - 0.03);
 }
 
 }  // namespace

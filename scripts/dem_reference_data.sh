@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Regenerates the DEM reference data of data/dem/ (issue 8): the compact burrowing cycle
+# (scenes/dem_cycle.toml) at 1/6, 1 and 15 g, each with its summary, time series, peak test, bed
+# report, resolved scene and a provenance file (command, version, commit, wall time, machine).
+#   bash scripts/dem_reference_data.sh            # all three (about 1-2 h on 2 quiet cores)
+#   bash scripts/dem_reference_data.sh N1         # one of N1_6, N1, N15
+# Needs a built tool (scripts/main.sh builds it); BURROW=path/to/burrow and THREADS=n override.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BURROW=${BURROW:-build/src/cli/burrow}
+THREADS=${THREADS:-1}
+[ -x "$BURROW" ] || { echo "dem_reference_data: $BURROW not found: build first (bash scripts/main.sh)" >&2; exit 2; }
+
+# the compaction of each gravity (docs/dem_cycle.md): 15 g needs stiffer grains to keep overlaps < 5 %
+declare -A SETS=(
+  [N1_6]="--set gravity.N=1/6"
+  [N1]="--set gravity.N=1"
+  [N15]="--set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.1"
+)
+
+run() {
+  local tag=$1 out=data/dem/$1 tmp=data/dem/.$1.partial
+  rm -rf "$tmp" && mkdir -p "$tmp"
+  local cmd="$BURROW dem scenes/dem_cycle.toml --stage cycle --threads $THREADS ${SETS[$tag]} --out $tmp --no-plots"
+  echo "dem_reference_data: $tag: $cmd" >&2
+  local t0 rc=0
+  t0=$(date +%s%N)
+  OMP_WAIT_POLICY=passive $cmd > "$tmp/stdout.txt" 2> >(tr '\r' '\n' | grep -v '^  cycle:' > "$tmp/stderr.txt") || rc=$?
+  local wall
+  wall=$(( ($(date +%s%N) - t0) / 1000000 ))e-3
+  rm -rf "$tmp/vtk"
+  python3 - "$tmp" "$cmd" "$wall" "$rc" "$("$BURROW" --version 2>/dev/null || echo unknown)" \
+    "$(git rev-parse HEAD 2>/dev/null || echo unknown)" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
+import json, sys, datetime
+d, cmd, wall, rc, ver, commit, nproc, load = sys.argv[1:]
+json.dump({"scene": "scenes/dem_cycle.toml", "command": cmd, "exit_code": int(rc), "wall_time_s": float(wall),
+           "burrow_version": ver, "git_commit": commit, "date_utc": datetime.datetime.utcnow().isoformat() + "Z",
+           "machine": {"cores": int(nproc), "load_average_at_end": load},
+           "files": ["summary.json", "timeseries.csv", "peak_test.csv", "bed_report.json", "stress_profile.csv",
+                     "scene.toml", "stdout.txt", "stderr.txt"]},
+          open(d + "/provenance.json", "w"), indent=2)
+PY
+  rm -rf "$out" && mv "$tmp" "$out"   # a finished run replaces the old one whole
+  echo "dem_reference_data: $tag: exit $rc, ${wall} s -> $out" >&2
+}
+
+tags=("$@")
+[ ${#tags[@]} -gt 0 ] || tags=(N1_6 N1 N15)
+for t in "${tags[@]}"; do
+  [ -n "${SETS[$t]:-}" ] || { echo "dem_reference_data: unknown run '$t' (N1_6, N1, N15)" >&2; exit 2; }
+  run "$t"
+done
