@@ -59,6 +59,7 @@ struct DemContext {
   nlohmann::json summary;
   std::string status = "ok";
   std::string cycle_status;  // the cycle's own status ("ok", "anchor_slip", ...) when it ran
+  bool cycle_ran = false;    // the cycle stage ran (summary.json is written, also on a failure)
   std::string report;  // the stdout table
   double wall_time = 0.0;
   // the installed probe (after the ip stage): where it is, its model and the IP's forces
@@ -362,6 +363,7 @@ bool IpStage(DemContext& c) {
   }
   spec.probe = spec.wall;
   spec.probe.friction = sc.probe.friction;
+  spec.max_overlap_ratio = sc.dem.max_overlap;
   c.probe_model = std::make_unique<DemModel>(BuildDemModel(spec));
   const DemModel& model = *c.probe_model;
   DemState& st = c.bed.state;
@@ -529,6 +531,7 @@ bool CycleStage(DemContext& c) {
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.wall_time += wall;
 
+  c.cycle_ran = true;
   RunSummary out;
   out.engine = "dem";
   out.gravity = sc.gravity;
@@ -674,7 +677,7 @@ void AddDemCommand(CLI::App& app) {
                            {"probe_steps", c.probe_steps}};
     WriteFileAtomic(a->out + "/scene.toml", SceneToToml(c.loaded));
     WriteFileAtomic(a->out + "/bed_report.json", c.summary.dump(2) + "\n");
-    if (!c.cycle_status.empty()) WriteFileAtomic(a->out + "/summary.json", c.summary.dump(2) + "\n");
+    if (c.cycle_ran) WriteFileAtomic(a->out + "/summary.json", c.summary.dump(2) + "\n");
     if (!a->json.empty()) WriteJson(c.summary, a->json);
     if (c.quiet) std::fputs(c.report.c_str(), stderr);
     else std::fputs(c.report.c_str(), stdout);

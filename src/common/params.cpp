@@ -277,6 +277,10 @@ std::vector<ParamDef> BuildTable() {
            "G_scale of grains and walls while the probe moves (IP, cycle); the bed settles with "
            "dem.stiffness_scale (0: the same). Stiffer grains keep overlaps small where the probe jams them",
            REAL(dem.probe_stiffness_scale)),
+      Real("dem.max_overlap", "-", 1.0, 0.05, 0.0, true, 0.5, false,
+           "the run stops when a grain's overlap / radius exceeds this while the probe moves (Hertz assumes small "
+           "overlaps; the bed's settling always uses 0.05)",
+           REAL(dem.max_overlap)),
       Real("dem.peak_expansion", "-", 1.0, 0.25, 0.0, true, 5.0, false,
            "ER_S at which the constant-velocity expansion that gives F_S,r,peak stops", REAL(dem.peak_expansion)),
       Real("dem.load_filter_time", "s", 1.0, 0.002, 0.0, false, 10.0, false,

@@ -124,6 +124,7 @@ struct DemSceneSpec {
   int vtk_every = {};               ///< [steps] VTK snapshot interval (0: only the final bed)
   std::string probe_install = {};   ///< "ip" (pushed to ip.depth) or "wished_in_place" (installed, bed settled around it)
   double probe_stiffness_scale = {};  ///< [-] G_scale while the probe moves (0: dem.stiffness_scale)
+  double max_overlap = {};          ///< [-] overlap / radius limit while the probe moves
   double peak_expansion = {};       ///< [-] ER_S where the constant-velocity expansion for F_S,r,peak stops
   double load_filter_time = {};     ///< [s] low-pass time constant of the loads the criteria test
   double servo_damping = {};        ///< [N s/m] actuator damping of the force-controlled anchors
