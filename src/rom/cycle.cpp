@@ -109,6 +109,37 @@ double QS(const Context& c, double d_shaft, double d_tip) {
   return Lerp(c.QS0, c.QS1, t) * -std::expm1(-d_shaft / c.scene->rom.mobilisation_length);
 }
 
+// int_0^D (a + b x) (1 - exp(-x / delta)) dx
+double MobilisedIntegral(double a, double b, double delta, double D) {
+  double one_minus_E = -std::expm1(-D / delta), E = 1.0 - one_minus_E;
+  return a * (D - delta * one_minus_E) + b * (0.5 * D * D - delta * delta * one_minus_E + delta * D * E);
+}
+
+// The works whose forces depend only on an advance that grows at a constant rate, in closed form
+// over the current stage so far [J]: W_TP and W_TO over TPO (d_tip = v_p t), W_SR over SR
+// (d_shaft = v_SR t). Exact, in place of quadratures whose error control spent steps on the
+// mobilisation 1 - exp(-d / delta_m) (12 % of the steps at 15 g).
+struct PathWorks {
+  double W_TP = 0.0, W_TO = 0.0, W_SR = 0.0;
+};
+
+PathWorks PathWorksSoFar(const Context& c, const double* y) {
+  const CycleSpec& cy = c.scene->cycle;
+  const RomSpec& rom = c.scene->rom;
+  PathWorks w;
+  if (c.stage == Stage::TPO) {
+    double D = y[kDTip];
+    double reduction = cy.oscillation_velocity > 0.0 ? 1.0 - rom.oscillation_reduction : 1.0;
+    w.W_TP = reduction * MobilisedIntegral(c.QT0, (c.QT1 - c.QT0) / c.advance_max, rom.mobilisation_length, D);
+    if (cy.oscillation_velocity > 0.0)  // W_TO = int |F_x| v_TO dt with dt = dd / v_p
+      w.W_TO = cy.oscillation_velocity / cy.tip_velocity * rom.lateral_cone_factor * c.g.A_x *
+               (c.qc0 * D + 0.5 * (c.qc1 - c.qc0) * D * D / c.advance_max);
+  } else if (c.stage == Stage::SR && y[kDTip] > 0.0) {
+    w.W_SR = MobilisedIntegral(c.QS0, (c.QS1 - c.QS0) / y[kDTip], rom.mobilisation_length, y[kDShaft]);
+  }
+  return w;
+}
+
 struct Forces {
   double F_S, F_T, Q_T, Q_S, F_x, a_S, a_T;
 };
@@ -140,27 +171,20 @@ int StateRates(const Context& c, const Forces& f, const double* y, double* d) {
   return 0;
 }
 
-// the powers that the works integrate [W]
+// the powers that the quadratures integrate [W] (W_TP, W_TO, W_SR: PathWorksSoFar)
 void WorkRates(const Context& c, const Forces& f, const double* y, double* q) {
   for (int i = 0; i < kWorks; ++i) q[i] = 0.0;
   double P_S = std::abs(f.F_S * y[kVS]);
   double P_T = std::abs(f.F_T * y[kVT]);
   switch (c.stage) {
     case Stage::SE: q[kWSE] = P_S; break;
-    case Stage::TPO:
-      q[kWSE] = P_S;  // eq. (2) books all shaft expansion, also while it holds its force in TPO
-      q[kWTP] = std::abs(f.Q_T * c.scene->cycle.tip_velocity);
-      q[kWTO] = std::abs(f.F_x * c.scene->cycle.oscillation_velocity);
-      break;
+    case Stage::TPO: q[kWSE] = P_S; break;  // eq. (2) books all shaft expansion, also while it holds its force in TPO
     case Stage::TAE: q[kWTAE] = P_T; break;
     case Stage::SC:
       q[kWSC] = P_S;
       q[kWTAE] = P_T;  // the tip anchor expanding to hold its target (eq. 5)
       break;
-    case Stage::SR:
-      q[kWSR] = std::abs(f.Q_S * c.scene->cycle.retraction_velocity);
-      q[kWTAE] = P_T;
-      break;
+    case Stage::SR: q[kWTAE] = P_T; break;
     case Stage::TAC: q[kWTAC] = P_T; break;
   }
 }
@@ -373,6 +397,12 @@ class Integrator {
     return flag;
   }
 
+  // adds a stage's closed-form works at its end (the next Restart passes them to the integrator)
+  void AddWorks(const PathWorks& w) {
+    double* q = N_VGetArrayPointer(q_.get());
+    q[kWTP] += w.W_TP, q[kWTO] += w.W_TO, q[kWSR] += w.W_SR;
+  }
+
   // "CVODES CV_CONV_FAILURE" or "ARKODE ARK_ERR_FAILURE" for a failure flag of Advance
   std::string FlagName(int flag) const {
     return method_ == Method::Explicit ? "ARKODE " + ArkodeFlagName(flag) : "CVODES " + CvodeFlagName(flag);
@@ -451,7 +481,8 @@ CycleSample Sample(const Context& c, double t, int cycle, const double* y, const
   s.v_S = y[kVS], s.v_T = y[kVT];
   s.z_tip = c.z_cone0 + y[kDTip], s.z_shaft = c.z_shaft0 + y[kDShaft];
   s.F_S_r = f.F_S, s.F_Tcyl_r = f.F_T, s.Q_T = f.Q_T, s.Q_S = f.Q_S, s.F_x = f.F_x;
-  double W = 0.0;
+  PathWorks p = PathWorksSoFar(c, y);
+  double W = p.W_TP + p.W_TO + p.W_SR;
   for (int i = 0; i < kWorks; ++i) W += w[i];
   s.W_tot = W;
   return s;
@@ -532,6 +563,7 @@ RunSummary RunCycles(const Scene& scene, const CycleOptions& options, const Cycl
       };
       auto close_stage = [&](const std::string& end) {
         const double* yy = integ.y();
+        integ.AddWorks(PathWorksSoFar(c, yy));
         Forces f = Evaluate(c, yy);
         StageRecord r;
         r.stage = c.stage, r.cycle = cycle, r.end = end;
