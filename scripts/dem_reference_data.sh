@@ -23,14 +23,16 @@ run() {
   rm -rf "$tmp" && mkdir -p "$tmp"
   local cmd="$BURROW dem scenes/dem_cycle.toml --stage cycle --threads $THREADS ${SETS[$tag]} --out $tmp --no-plots"
   echo "dem_reference_data: $tag: $cmd" >&2
-  local t0 rc=0
+  local t0 rc=0 commit
+  commit=$(git rev-parse HEAD 2>/dev/null || echo unknown)
+  [ -z "$(git status --porcelain -- src dem_reference scenes 2>/dev/null)" ] || commit="$commit+uncommitted"
   t0=$(date +%s%N)
   OMP_WAIT_POLICY=passive $cmd > "$tmp/stdout.txt" 2> >(tr '\r' '\n' | grep -v '^  cycle:' > "$tmp/stderr.txt") || rc=$?
   local wall
   wall=$(( ($(date +%s%N) - t0) / 1000000 ))e-3
   rm -rf "$tmp/vtk"
   python3 - "$tmp" "$cmd" "$wall" "$rc" "$("$BURROW" --version 2>/dev/null || echo unknown)" \
-    "$(git rev-parse HEAD 2>/dev/null || echo unknown)" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
+    "$commit" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import json, sys, datetime
 d, cmd, wall, rc, ver, commit, nproc, load = sys.argv[1:]
 json.dump({"scene": "scenes/dem_cycle.toml", "command": cmd, "exit_code": int(rc), "wall_time_s": float(wall),
