@@ -18,11 +18,13 @@ namespace burrow::cli {
 namespace {
 
 struct Quantities {
-  double W_tot, advance, ER_S_SE, v_SE, v_TPO;
+  double W_tot, advance, ER_S_SE, v_SE, v_TPO, F_T_target;
 };
 
+// (F_S,r,target comes from the anchor curve alone; F_Tcyl,r,target = (Q_S + Q_T,end) / mu carries
+// the tip advance of TPO)
 Quantities Extract(const RunSummary& r) {
-  Quantities q{r.work.total(), r.advance_per_cycle, 0, 0, 0};
+  Quantities q{r.work.total(), r.advance_per_cycle, 0, 0, 0, r.F_Tcyl_r_target};
   if (r.stages.size() >= 2) q.ER_S_SE = r.stages[0].ER_S_end, q.v_SE = r.stages[0].v_S_r_mean, q.v_TPO = r.stages[1].v_S_r_mean;
   return q;
 }
@@ -41,8 +43,9 @@ void AddBenchCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench", "Run time against error of the ROM cycle over CVODES tolerances");
   cmd->footer(
       "For rtol = 1e-3 .. 1e-9 runs the scene's cycle `--repeats` times, reports the median wall time\n"
-      "per run and the relative error of W_tot, the advance, ER_S after SE and the SE and TPO shaft\n"
-      "velocities against rtol = 1e-11. Example:\n"
+      "per run and the relative error of W_tot, the advance, ER_S after SE, the SE and TPO shaft\n"
+      "velocities and F_Tcyl,r,target against a tight solution (rtol = 1e-11, absolute tolerances\n"
+      "1e-14 m and 1e-10 m/s). Example:\n"
       "  burrow bench --params data/calibrated/wang2024.toml --out out/bench");
   cmd->add_option("--scene", a->scene, "scene file (default scenes/paper.toml)");
   cmd->add_option("--params", a->params, "parameter file(s)");
@@ -51,18 +54,23 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output folder: work_precision.csv and a figure");
   cmd->callback([a]() {
     LoadedScene l = LoadSceneWithParams(a->scene, a->params, a->sets);
+    // the reference is tight in the absolute tolerances too: at the default 1e-6 m/s the velocity
+    // error would not shrink with rtol
     rom::CycleOptions ref_opt;
     ref_opt.rtol = 1e-11;
+    ref_opt.atol_length = 1e-14;
+    ref_opt.atol_velocity = 1e-10;
     RunSummary ref_run = rom::RunCycles(l.scene, ref_opt);
     if (ref_run.status != "ok")
       throw InputError("bench: the reference run (rtol 1e-11) did not complete: " + ref_run.status + " " + ref_run.message);
     Quantities ref = Extract(ref_run);
     std::ostringstream csv;
-    csv << "rtol,median_ms,steps,rhs_evals,err_W_tot,err_advance,err_ER_S_SE,err_v_SE,err_v_TPO,max_err\n";
-    std::printf("scene %s at N = %g; reference rtol = 1e-11 (W_tot %.6g J, advance %.6g m)\n", l.path.c_str(),
-                l.scene.gravity.N, ref.W_tot, ref.advance);
-    std::printf("%8s %10s %7s %10s %10s %10s %10s %10s\n", "rtol", "median[ms]", "steps", "err W_tot", "err adv",
-                "err ER_S", "err v_SE", "err v_TPO");
+    csv << "rtol,median_ms,steps,rhs_evals,err_W_tot,err_advance,err_ER_S_SE,err_v_SE,err_v_TPO,err_F_T_target,"
+           "max_err\n";
+    std::printf("scene %s at N = %g; reference rtol = 1e-11, atol 1e-14 m, 1e-10 m/s (W_tot %.6g J, advance %.6g m)\n",
+                l.path.c_str(), l.scene.gravity.N, ref.W_tot, ref.advance);
+    std::printf("%8s %10s %7s %10s %10s %10s %10s %10s %10s\n", "rtol", "median[ms]", "steps", "err W_tot", "err adv",
+                "err ER_S", "err v_SE", "err v_TPO", "err F_T,tg");
     for (double rtol : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9}) {
       rom::CycleOptions o;
       o.rtol = rtol;
@@ -76,11 +84,11 @@ void AddBenchCommand(CLI::App& app) {
       std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
       double med = times[times.size() / 2] * 1e3;
       Quantities q = Extract(r);
-      double e[5] = {Rel(q.W_tot, ref.W_tot), Rel(q.advance, ref.advance), Rel(q.ER_S_SE, ref.ER_S_SE),
-                     Rel(q.v_SE, ref.v_SE), Rel(q.v_TPO, ref.v_TPO)};
-      double emax = *std::max_element(e, e + 5);
-      std::printf("%8.0e %10.3f %7ld %10.2e %10.2e %10.2e %10.2e %10.2e%s\n", rtol, med, r.solver.steps, e[0], e[1], e[2],
-                  e[3], e[4], r.status == "ok" ? "" : ("  " + r.status).c_str());
+      double e[6] = {Rel(q.W_tot, ref.W_tot), Rel(q.advance, ref.advance), Rel(q.ER_S_SE, ref.ER_S_SE),
+                     Rel(q.v_SE, ref.v_SE),   Rel(q.v_TPO, ref.v_TPO),   Rel(q.F_T_target, ref.F_T_target)};
+      double emax = *std::max_element(e, e + 6);
+      std::printf("%8.0e %10.3f %7ld %10.2e %10.2e %10.2e %10.2e %10.2e %10.2e%s\n", rtol, med, r.solver.steps, e[0], e[1],
+                  e[2], e[3], e[4], e[5], r.status == "ok" ? "" : ("  " + r.status).c_str());
       csv << FormatValue(rtol) << ',' << FormatValue(med) << ',' << r.solver.steps << ',' << r.solver.rhs_evals;
       for (double x : e) csv << ',' << FormatValue(std::max(x, 1e-16));
       csv << ',' << FormatValue(std::max(emax, 1e-16)) << '\n';

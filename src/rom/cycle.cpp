@@ -285,7 +285,7 @@ Method ChooseMethod(const Context& c, const double* y, bool allow_explicit) {
 
 // Dormand-Prince's error estimate is less conservative than BDF's: at equal tolerances the end of
 // SE (the settle times) was 4x less accurate (9e-4 against 2e-4 relative to a tight solution,
-// 1/6-15 g); at 0.2x the tolerances every stage quantity is within 1.7e-4 (0.3x: 3e-4), for
+// 1/6-15 g); at 0.2x the tolerances every stage quantity is within 1.8e-4 (0.3x: 3e-4), for
 // 1.1-1.3x the steps.
 constexpr double kExplicitTolFactor = 0.2;
 

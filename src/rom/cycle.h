@@ -22,7 +22,7 @@
 namespace burrow::rom {
 
 struct CycleOptions {
-  double rtol = 1e-5;            ///< [-] CVODES relative tolerance (burrow bench: W_tot within ~2e-6)
+  double rtol = 1e-5;            ///< [-] relative tolerance (burrow bench: W_tot within ~3e-6)
   double atol_length = 1e-10;    ///< [m] absolute tolerance on displacements
   /// [m/s] absolute tolerance on velocities: 0.1 % of the 1e-3 m/s settling velocity (1e-8 costs
   /// 25 % more steps for a 1e-5 relative change of W_tot; bench/results/rom_bench.txt)
