@@ -45,6 +45,13 @@ std::string PairMatrix(const std::string& id, const std::string& property, F val
   return s + "\n";
 }
 
+// the Young's moduli of the three types (replaced before the IP when dem.probe_stiffness_scale
+// changes them)
+std::string LiggghtsYoungs(const DemModel& m) {
+  return "fix m_youngs all property/global youngsModulus peratomtype " + N(m.spec.grain.youngs_modulus) + " " +
+         N(m.spec.wall.youngs_modulus) + " " + N(m.spec.probe.youngs_modulus) + "\n";
+}
+
 }  // namespace
 
 std::string LiggghtsDataFile(const DemState& s, double density, const LiggghtsBox& box, const std::string& title) {
@@ -77,8 +84,7 @@ std::string LiggghtsPhysics(const DemModel& model, double grain_friction) {
   std::ostringstream d;
   d << "neighbor " << N(model.skin) << " bin\nneigh_modify delay 0\n";
   d << "# materials: type 1 grains, 2 chamber walls, 3 probe (burrow's pair mixing, contact.h)\n";
-  d << "fix m_youngs all property/global youngsModulus peratomtype " << N(t.m[0].youngs_modulus) << " "
-    << N(t.m[1].youngs_modulus) << " " << N(t.m[2].youngs_modulus) << "\n";
+  d << LiggghtsYoungs(model);
   d << "fix m_poisson all property/global poissonsRatio peratomtype " << N(t.m[0].poisson) << " " << N(t.m[1].poisson)
     << " " << N(t.m[2].poisson) << "\n";
   d << PairMatrix("m_restitution", "coefficientRestitution",
@@ -117,10 +123,30 @@ std::string LiggghtsIntegrator(const DemModel& model, double speed_cap) {
   return "fix integrate all nve\n";
 }
 
-DemModel IpModel(const Scene& sc, const BedSetup& setup) {
+namespace {
+
+// the bed's real-friction model with the probe's material: the chamber wall's, friction probe.friction
+DemSpec WithProbe(const Scene& sc, const BedSetup& setup) {
   DemSpec spec = PhaseModel(setup, 2).spec;
   spec.probe = spec.wall;
   spec.probe.friction = sc.probe.friction;
+  return spec;
+}
+
+}  // namespace
+
+DemModel IpModel(const Scene& sc, const BedSetup& setup) {
+  DemSpec spec = WithProbe(sc, setup);
+  if (const double Gs = sc.dem.probe_stiffness_scale; Gs > 0.0) {
+    // only the shear moduli change: G = dem.*_shear_modulus x dem.probe_stiffness_scale
+    const auto stiffer = [Gs](const Material& m, double G) {
+      return MaterialFromShearModulus(G * Gs, m.poisson, m.density, m.restitution, m.friction);
+    };
+    spec.grain = stiffer(spec.grain, sc.dem.grain_shear_modulus);
+    spec.wall = stiffer(spec.wall, sc.dem.wall_shear_modulus);
+    spec.probe = stiffer(spec.probe, sc.dem.wall_shear_modulus);
+  }
+  spec.max_overlap_ratio = sc.dem.max_overlap;
   return BuildDemModel(spec);
 }
 
@@ -135,7 +161,11 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
   if (ip && sc.ip.depth > 0.9 * setup.bed_height)
     throw InputError("ip.depth = " + FormatValue(sc.ip.depth) + " m: the DEM bed is " + FormatValue(setup.bed_height) +
                      " m high (dem.chamber_scale x chamber.height); use ip.depth <= 0.9 x the bed height");
-  const DemModel model = IpModel(sc, setup);
+  // the IP's model (dem.probe_stiffness_scale: stiffer grains while the probe moves, its own dt);
+  // the deck's own settling runs with the bed's
+  const DemModel model = IpModel(sc, setup), settle = BuildDemModel(WithProbe(sc, setup));
+  const bool restiffen = !opt.bed && ip && (model.dt != settle.dt || model.spec.grain.youngs_modulus !=
+                                                                         settle.spec.grain.youngs_modulus);
   const ProbeDimensions dims = DimensionsOf(sc.probe);
   const double h_cone = ConeHeight(dims);
   const double Rc = setup.chamber_radius, r_max = model.spec.r_max;
@@ -202,7 +232,7 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
     d << "region domain block " << N(deck.box.lo[0]) << " " << N(deck.box.hi[0]) << " " << N(deck.box.lo[1]) << " "
       << N(deck.box.hi[1]) << " " << N(deck.box.lo[2]) << " " << N(deck.box.hi[2]) << " units box\ncreate_box 3 domain\n";
   }
-  d << LiggghtsPhysics(model, opt.bed ? setup.friction : setup.settle_friction);
+  d << LiggghtsPhysics(opt.bed ? model : settle, opt.bed ? setup.friction : setup.settle_friction);
 
   if (!opt.bed) {
     // PRM zones: each zone's grains in its annulus, centres one largest grain from its edges and
@@ -240,7 +270,7 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
         << zk << "_sizes verbose no maxattempt 2000 insert_every once overlapcheck yes all_in no particles_in_region "
         << z.count << " region " << region << "\n";
     }
-    d << LiggghtsIntegrator(model, setup.speed_cap);
+    d << LiggghtsIntegrator(settle, setup.speed_cap);
     d << "thermo_style custom step atoms\n" << kThermoModify << "run 1\n";
     for (size_t k = 0; k < setup.zones.size(); ++k) d << "unfix zone" << k + 1 << "_insert\n";
     d << "print \"burrow: inserted $(count(all)) of " << setup.total_particles() << " grains\"\n";
@@ -277,6 +307,9 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
     }
     if (!model.spec.rotation_free) d << "unfix integrate\n" << LiggghtsIntegrator(model, 0.0);
     if (!ip) d << "write_data bed_settled.data\n";
+    if (restiffen)
+      d << "# the probe's stages: grains and walls with G x dem.probe_stiffness_scale = " << N(sc.dem.probe_stiffness_scale)
+        << ", their time step\nunfix m_youngs\n" << LiggghtsYoungs(model) << "timestep " << N(model.dt) << "\n";
   } else {
     d << LiggghtsIntegrator(model, 0.0);
   }

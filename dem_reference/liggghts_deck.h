@@ -75,7 +75,7 @@ struct LiggghtsDeck {
   std::vector<File> files;          ///< in.burrow, bed.data (with a bed), meshes/<part>.stl
   std::vector<std::string> parts;   ///< the meshes in output order (shaft, neck, tip, cone)
   int particles = 0;                ///< [-] grains in the deck
-  double dt = 0.0;                  ///< [s] time step
+  double dt = 0.0;                  ///< [s] time step of the IP (the settling's may be larger: dem.probe_stiffness_scale)
   double ip_velocity = 0.0;         ///< [m/s] cone speed (downwards)
   double ip_depth = 0.0;            ///< [m] final cone-point depth below the surface
   double start_above_surface = 0.0; ///< [m] the cone point starts this high above the surface
@@ -89,8 +89,10 @@ struct LiggghtsDeck {
   LiggghtsBox box;
 };
 
-/// The model of the initial penetration: the bed's real-friction model with the probe's material
-/// (the chamber wall's, with friction probe.friction), as `burrow dem --stage ip` uses it.
+/// The model of the initial penetration, as `burrow dem --stage ip` builds it: the bed's
+/// real-friction model with the probe's material (the chamber wall's, friction probe.friction),
+/// grain and wall G x dem.probe_stiffness_scale when that is > 0 (the time step follows), the
+/// instability limit dem.max_overlap.
 DemModel IpModel(const Scene& scene, const BedSetup& setup);
 
 /// Builds the deck for a validated scene and its bed set-up (throws InputError: a stage other than

@@ -121,4 +121,30 @@ TEST(LiggghtsDeck, SceneDeckHasTheZonesPhasesMeshesAndTheIpSteps) {
   EXPECT_THROW(MakeLiggghtsDeck(L.scene, setup, o), InputError);
 }
 
+TEST(LiggghtsDeck, StifferGrainsWhileTheProbeMovesAsBurrowsIp) {
+  const std::string text = "[dem]\nzone_radii = [0.5, 1.0]\nzone_scales = [20, 30]\nchamber_scale = 0.05\n"
+                           "stiffness_scale = 1e-3\nprobe_stiffness_scale = 4e-3\nmax_overlap = 0.1\nsize_ratio = 1.2\n"
+                           "[probe]\ncone_diameter = 0.006\nshaft_diameter = 0.0065\nshaft_length = 0.005\n"
+                           "neck_length = 0.001\ntip_length = 0.005\n[ip]\ndepth = 0.018\n";
+  LoadedScene L = LoadSceneFromString(text, "test");
+  const BedSetup setup = MakeBedSetup(L.scene);
+  const DemModel ip = IpModel(L.scene, setup), bed = PhaseModel(setup, 2);
+  EXPECT_DOUBLE_EQ(ip.spec.grain.youngs_modulus, 4.0 * bed.spec.grain.youngs_modulus);
+  EXPECT_DOUBLE_EQ(ip.spec.probe.youngs_modulus, ip.spec.wall.youngs_modulus);
+  EXPECT_DOUBLE_EQ(ip.spec.probe.friction, 0.35);
+  EXPECT_DOUBLE_EQ(ip.spec.max_overlap_ratio, 0.1);
+  EXPECT_NEAR(ip.dt, 0.5 * bed.dt, 1e-12 * bed.dt);  // dt ~ G^-1/2
+  // the deck that settles its own bed switches to the stiffer grains and their time step for the IP
+  const LiggghtsDeck deck = MakeLiggghtsDeck(L.scene, setup, LiggghtsExportOptions{});
+  const std::string& d = deck.files.front().text;
+  EXPECT_EQ(deck.dt, ip.dt);
+  EXPECT_NE(d.find("timestep " + FormatValue(bed.dt) + "\n"), std::string::npos);
+  const size_t swap = d.find("unfix m_youngs\nfix m_youngs all property/global youngsModulus peratomtype " +
+                             FormatValue(ip.spec.grain.youngs_modulus));
+  ASSERT_NE(swap, std::string::npos) << d;
+  EXPECT_NE(d.find("timestep " + FormatValue(ip.dt) + "\n", swap), std::string::npos);
+  EXPECT_LT(swap, d.find("mesh/surface/stress"));
+  EXPECT_EQ(deck.ip_steps, std::int64_t(std::ceil((1e-3 + 0.018) / 0.4 / ip.dt)));
+}
+
 }  // namespace
