@@ -40,22 +40,19 @@ double DemCycleMachine::OscillationVelocity(double t_in_stage) const {
   return -cy.oscillation_velocity;                                                         // back to the middle
 }
 
+AnchorServo DemCycleMachine::Servo(bool shaft, double F_app) const {
+  AnchorServo s;
+  s.on = true, s.mass = shaft ? setup_.shaft_mass : setup_.tip_mass, s.damping = setup_.servo_damping;
+  s.F_app = F_app;
+  return s;
+}
+
 void DemCycleMachine::StartIncrements(bool shaft) {
   const int n = setup_.cycle.increments;
-  AnchorServo s;
-  s.on = true;
-  s.damping = setup_.servo_damping;
-  if (shaft) {
-    s.mass = setup_.shaft_mass;
-    F_inc_ = (F_S_target_ - f_.F_S) / n;
-    s.F_app = f_.F_S + F_inc_;
-    probe_.SetShaftServo(s);
-  } else {
-    s.mass = setup_.tip_mass;
-    F_inc_ = (F_T_target_ - f_.F_T) / n;
-    s.F_app = f_.F_T + F_inc_;
-    probe_.SetTipServo(s);
-  }
+  const double F0 = shaft ? f_.F_S : f_.F_T;
+  F_inc_ = ((shaft ? F_S_target_ : F_T_target_) - F0) / n;
+  if (shaft) probe_.SetShaftServo(Servo(true, F0 + F_inc_));
+  else probe_.SetTipServo(Servo(false, F0 + F_inc_));
   increment_ = 1;
   v_peak_ = 0.0;
   steps_in_increment_ = 0;
@@ -70,11 +67,9 @@ void DemCycleMachine::NextIncrement(bool shaft) {
     return;
   }
   ++increment_;
-  AnchorServo s;
-  s.on = true, s.mass = shaft ? setup_.shaft_mass : setup_.tip_mass, s.damping = setup_.servo_damping;
-  s.F_app = (shaft ? F_S_target_ : F_T_target_) - (n - increment_) * F_inc_;
-  if (shaft) probe_.SetShaftServo(s);
-  else probe_.SetTipServo(s);
+  const double F_app = (shaft ? F_S_target_ : F_T_target_) - (n - increment_) * F_inc_;
+  if (shaft) probe_.SetShaftServo(Servo(true, F_app));
+  else probe_.SetTipServo(Servo(false, F_app));
   v_peak_ = 0.0, steps_in_increment_ = 0;
 }
 
@@ -106,9 +101,7 @@ void DemCycleMachine::Begin(Stage s) {
       StartIncrements(true);
       break;
     case Stage::TPO: {
-      AnchorServo hold;
-      hold.on = true, hold.mass = setup_.shaft_mass, hold.damping = setup_.servo_damping, hold.F_app = F_S_target_;
-      probe_.SetShaftServo(hold);
+      probe_.SetShaftServo(Servo(true, F_S_target_));
       r.v_cone = -cy.tip_velocity;
       r.v_x = OscillationVelocity(0.0);
       probe_.SetRates(r);
@@ -126,10 +119,7 @@ void DemCycleMachine::Begin(Stage s) {
       break;
     case Stage::SC: {
       tip_held_at_limit_ = probe_.pose().u_T / setup_.dims.cone_radius >= cy.ER_T_max * (1.0 - 1e-9);
-      AnchorServo hold;
-      hold.on = !tip_held_at_limit_, hold.mass = setup_.tip_mass, hold.damping = setup_.servo_damping;
-      hold.F_app = F_T_target_;
-      probe_.SetTipServo(hold);
+      probe_.SetTipServo(tip_held_at_limit_ ? AnchorServo{} : Servo(false, F_T_target_));
       r.v_S = -cy.contraction_velocity;
       probe_.SetRates(r);
       if (probe_.pose().u_S <= 0.0) Close("C7");

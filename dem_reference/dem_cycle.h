@@ -97,6 +97,7 @@ class DemCycleMachine : public ProbeDriver {
   void Begin(Stage s);
   void Close(const std::string& end);
   void Fail(const std::string& status, const std::string& message);
+  AnchorServo Servo(bool shaft, double F_app) const;  ///< force control of the shaft or tip anchor
   void StartIncrements(bool shaft);
   void NextIncrement(bool shaft);
   bool IncrementSettled(double v);

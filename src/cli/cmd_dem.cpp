@@ -27,6 +27,7 @@
 #include "dem_reference/bed_io.h"
 #include "dem_reference/bed_prepare.h"
 #include "dem_reference/dem_cycle.h"
+#include "dem_reference/liggghts_deck.h"
 #include "dem_reference/probe_run.h"
 
 namespace burrow::cli {
@@ -352,19 +353,8 @@ bool IpStage(DemContext& c) {
   const Scene& sc = c.loaded.scene;
   const DemArgs& a = c.args;
   auto t0 = std::chrono::steady_clock::now();
-  DemSpec spec = PhaseModel(c.setup, 2).spec;
-  if (sc.dem.probe_stiffness_scale > 0.0) {  // stiffer (or softer) grains and walls once the probe moves
-    const DemSceneSpec& d = sc.dem;
-    const double Gs = d.probe_stiffness_scale;
-    spec.grain = MaterialFromShearModulus(d.grain_shear_modulus * Gs, d.grain_poisson, sc.soil.particle_density,
-                                          d.restitution, sc.soil.friction);
-    spec.wall = MaterialFromShearModulus(d.wall_shear_modulus * Gs, d.wall_poisson, 8050.0, d.restitution,
-                                         d.wall_friction);
-  }
-  spec.probe = spec.wall;
-  spec.probe.friction = sc.probe.friction;
-  spec.max_overlap_ratio = sc.dem.max_overlap;
-  c.probe_model = std::make_unique<DemModel>(BuildDemModel(spec));
+  // grains stiffened by dem.probe_stiffness_scale, probe friction mu_p, overlap limit dem.max_overlap
+  c.probe_model = std::make_unique<DemModel>(IpModel(sc, c.setup));
   const DemModel& model = *c.probe_model;
   DemState& st = c.bed.state;
   // the bed's surface: its mean height (solid volume / ((1 - n) area)), not the highest grain
@@ -372,7 +362,7 @@ bool IpStage(DemContext& c) {
   c.dims = DimensionsOf(sc.probe);
   const ProbeDimensions& d = c.dims;
   const double z_start = surface + 1e-3, z_end = surface - sc.ip.depth;
-  if (z_end < 2.0 * spec.r_max)
+  if (z_end < 2.0 * model.spec.r_max)
     throw InputError("ip.depth = " + FormatValue(sc.ip.depth) + " m: the settled bed is only " + FormatValue(surface) +
                      " m deep (dem.chamber_scale x chamber.height); the cone point must stay two grains above the floor");
   if (sc.dem.probe_install == "wished_in_place" && a.stage != "ip") return WishedInPlaceStage(c, z_end);
