@@ -119,6 +119,7 @@ std::string EncodeBed(const Bed& bed, BedFileKind kind, std::uint64_t key, const
   w.PutVec(c.offset);
   w.PutVec(c.j);
   for (auto* v : {&c.sx, &c.sy, &c.sz, &c.wsx, &c.wsy, &c.wsz, &c.x_ref, &c.y_ref, &c.z_ref}) w.PutVec(*v);
+  for (auto* v : {&c.psx, &c.psy, &c.psz}) w.PutVec(*v);  // version 2: the probe contacts' history
   w.Put(std::uint8_t(c.valid));
   w.Put(std::uint8_t(s.forces_valid));
   std::uint64_t sum = Fnv1a(w.str().data(), w.str().size());
@@ -143,8 +144,9 @@ bool DecodeBed(const std::string& b, BedFileKind kind, std::uint64_t key, const 
   std::uint64_t file_key = 0;
   std::string file_inputs;
   r.Get(version), r.Get(k), r.Get(file_key);
-  if (version != kBedFileVersion)
-    return fail("format version " + std::to_string(version) + ", this burrow reads " + std::to_string(kBedFileVersion));
+  if (version != 1 && version != kBedFileVersion)
+    return fail("format version " + std::to_string(version) + ", this burrow reads 1 to " +
+                std::to_string(kBedFileVersion));
   if (k != static_cast<std::uint32_t>(kind))
     return fail(std::string("a ") + (k == 1 ? "settled bed" : "checkpoint") + " file where a " +
                 (kind == BedFileKind::kSettledBed ? "settled bed" : "checkpoint") + " was expected");
@@ -166,15 +168,20 @@ bool DecodeBed(const std::string& b, BedFileKind kind, std::uint64_t key, const 
   ContactList& c = s.contacts;
   ok = ok && r.GetVec(c.offset) && r.GetVec(c.j);
   for (auto* v : {&c.sx, &c.sy, &c.sz, &c.wsx, &c.wsy, &c.wsz, &c.x_ref, &c.y_ref, &c.z_ref}) ok = ok && r.GetVec(*v);
+  if (version >= 2)
+    for (auto* v : {&c.psx, &c.psy, &c.psz}) ok = ok && r.GetVec(*v);
   ok = ok && r.Get(cv) && r.Get(fv) && r.AtEnd();
   if (!ok) return fail("truncated or malformed body");
   // consistency, so that a well-formed but inconsistent file cannot crash the engine
   const size_t N = s.x.size();
   for (auto* v : {&s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.radius, &s.mass})
     if (v->size() != N) return fail("inconsistent particle arrays");
-  if (s.id.size() != N || bed.zone_of_id.size() != N) return fail("inconsistent id arrays");
+  // ids index zone_of_id; grains may have been removed (the probe wished in place): N <= ids
+  if (s.id.size() != N || bed.zone_of_id.size() < N) return fail("inconsistent id arrays");
   for (int id : s.id)
-    if (id < 0 || size_t(id) >= N) return fail("particle id out of range");
+    if (id < 0 || size_t(id) >= bed.zone_of_id.size()) return fail("particle id out of range");
+  for (auto* v : {&c.psx, &c.psy, &c.psz})
+    if (!v->empty() && v->size() != size_t(kMaxProbeParts) * N) return fail("inconsistent probe history arrays");
   if (phase < 0 || phase > 3) return fail("invalid phase " + std::to_string(phase));
   c.valid = cv != 0;
   if (c.valid) {

@@ -66,6 +66,15 @@ std::string KeyHex(std::uint64_t key) {
   return buf;
 }
 
+BedSetup DerivedSetup(const BedSetup& setup, const Scene& scene, const std::string& stage,
+                      const std::vector<std::string>& keys) {
+  BedSetup d = setup;
+  d.inputs += "derived_stage=" + stage + "\n";
+  for (const auto& key : keys) d.inputs += key + "=" + ValueText(scene, key) + "\n";
+  d.key = Fnv1a(d.inputs);
+  return d;
+}
+
 const char* BedStatusWord(BedStatus s) {
   switch (s) {
     case BedStatus::kSettled: return "settled";

@@ -63,6 +63,12 @@ const std::vector<std::string>& BedInputKeys();
 /// 16 hex digits.
 std::string KeyHex(std::uint64_t key);
 
+/// The set-up of a state derived from the settled bed (e.g. the probe wished in place): `setup` with
+/// `stage` and the scene values of `keys` appended to its inputs text and the key recomputed, so
+/// that the derived state can be cached and checked like the bed (bed_io.h).
+BedSetup DerivedSetup(const BedSetup& setup, const Scene& scene, const std::string& stage,
+                      const std::vector<std::string>& keys);
+
 /// A bed being prepared: the state, the zone of every particle id, and where the preparation is.
 /// Everything a checkpoint holds.
 struct Bed {

@@ -319,33 +319,81 @@ ProbePose ClosedPose(const ProbeDimensions& d, double z) {
   return pose;
 }
 
-// wished-in-place installation (dem.probe_install = "wished_in_place"): no IP
+// wished-in-place installation (dem.probe_install = "wished_in_place"): no IP. The installed state
+// is cached next to the bed (CACHE/<key>.installed.bed, key = the bed's inputs plus the keys below;
+// what the settling reported in <key>.installed.json), so a cycle run again skips the settling.
+const std::vector<std::string>& InstallInputKeys() {
+  static const std::vector<std::string> keys = {
+      "probe.cone_angle", "probe.cone_diameter", "probe.density",        "probe.friction",
+      "probe.neck_length", "probe.shaft_diameter", "probe.shaft_length", "probe.tip_length",
+      "ip.depth",          "dem.probe_stiffness_scale", "dem.max_overlap", "dem.settle_max_steps"};
+  return keys;
+}
+
 bool WishedInPlaceStage(DemContext& c, double z_end) {
   const Scene& sc = c.loaded.scene;
   auto t0 = std::chrono::steady_clock::now();
-  DemWorkspace ws;
   const int before = c.bed.state.size();
   c.pose = ClosedPose(c.dims, z_end);
-  std::fprintf(stderr, "  wished in place: settling the bed around the probe ...\n");
-  WishedInPlace w = InstallProbeInPlace(*c.probe_model, c.bed.state, ws, c.dims, c.pose, sc.dem.settle_ke_ratio,
-                                        sc.dem.settle_max_steps, c.threads);
-  c.probe_steps += w.steps;
+  c.ip = IpResult{sc.ip.depth, 0.0, 0.0};
+  const BedSetup inst = DerivedSetup(c.setup, sc, "wished_in_place/1", InstallInputKeys());
+  const std::string cache =
+      c.cache_file.empty() ? "" : (fs::path(c.cache_file).parent_path() / (KeyHex(inst.key) + ".installed")).string();
+  nlohmann::json install;
+  std::string why;
+  Bed cached;
+  auto load = [&] {
+    if (cache.empty() || !LoadBedFile(cache + ".bed", BedFileKind::kSettledBed, inst, &cached, &why)) return false;
+    try {
+      install = nlohmann::json::parse(ReadTextFile(cache + ".json", "installation record"));
+      return install.is_object();
+    } catch (const std::exception& e) {
+      why = e.what();
+      return false;
+    }
+  };
+  if (load()) {
+    c.bed = std::move(cached);
+    install["source"] = "cache " + cache + ".bed";
+    std::fprintf(stderr, "  wished in place: installed state loaded from the cache %s.bed\n", cache.c_str());
+  } else {
+    if (!cache.empty() && fs::exists(cache + ".bed"))
+      std::fprintf(stderr, "  wished in place: cache file %s.bed ignored (%s)\n", cache.c_str(), why.c_str());
+    std::fprintf(stderr, "  wished in place: settling the bed around the probe ...\n");
+    DemWorkspace ws;
+    WishedInPlace w = InstallProbeInPlace(*c.probe_model, c.bed.state, ws, c.dims, c.pose, sc.dem.settle_ke_ratio,
+                                          sc.dem.settle_max_steps, c.threads);
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    install = {{"method", "wished_in_place"}, {"removed_grains", w.removed}, {"grains_before", before},
+               {"settle_steps", w.steps}, {"ke_ratio", w.ke_ratio}, {"settled", w.settled},
+               {"wall_time_s", wall}, {"depth", sc.ip.depth}, {"source", "settled"}};
+    if (w.status != "ok") {
+      c.summary["install"] = install;
+      c.status = "dem_failure";
+      c.summary["message"] = "wished-in-place settling stopped: " + w.status;
+      return false;
+    }
+    if (!cache.empty() && w.settled) {
+      try {
+        SaveBedFile(cache + ".bed", c.bed, BedFileKind::kSettledBed, inst);
+        WriteFileAtomic(cache + ".json", install.dump(1) + "\n");
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "dem: warning: installed state not cached: %s\n", e.what());
+      }
+    }
+  }
+  const std::int64_t steps = install.value("settle_steps", std::int64_t(0));
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.wall_time += wall;
-  c.ip = IpResult{sc.ip.depth, 0.0, 0.0};
-  c.summary["install"] = {{"method", "wished_in_place"}, {"removed_grains", w.removed}, {"grains_before", before},
-                          {"settle_steps", w.steps}, {"ke_ratio", w.ke_ratio}, {"settled", w.settled},
-                          {"wall_time_s", wall}, {"depth", sc.ip.depth}};
+  if (install["source"] == "settled") c.probe_steps += steps;
+  c.summary["install"] = install;
   std::ostringstream rep;
-  rep << "\nProbe wished in place at " << FormatValue(sc.ip.depth) << " m: " << w.removed << " of " << before
-      << " grains removed, settled in " << w.steps << " steps (" << Fmt("%.1f", wall) << " s), KE ratio "
-      << Fmt("%.3g", w.ke_ratio) << (w.settled ? "" : " (not settled: dem.settle_max_steps reached)") << "\n";
+  rep << "\nProbe wished in place at " << FormatValue(sc.ip.depth) << " m: " << install.value("removed_grains", 0)
+      << " of " << install.value("grains_before", 0) << " grains removed, settled in " << steps << " steps, KE ratio "
+      << Fmt("%.3g", install.value("ke_ratio", 0.0))
+      << (install.value("settled", false) ? "" : " (not settled: dem.settle_max_steps reached)")
+      << (install["source"] == "settled" ? " (" + Fmt("%.1f", wall) + " s)" : " (from the cache)") << "\n";
   c.report += rep.str();
-  if (w.status != "ok") {
-    c.status = "dem_failure";
-    c.summary["message"] = "wished-in-place settling stopped: " + w.status;
-    return false;
-  }
   return true;
 }
 

@@ -198,4 +198,18 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   for (; std::getline(ts, row); ++rows) EXPECT_EQ(row.find("nan"), std::string::npos) << row;
   EXPECT_GT(rows, 10);
   EXPECT_TRUE(fs::exists(out / "peak_test.csv"));
+  EXPECT_EQ(j["install"]["source"], "settled");
+
+  // again: the installed state comes from the cache and the cycle is the same, bit for bit
+  const fs::path out2 = dir / "out2";
+  auto r2 = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
+                   " --threads 1 --no-plots --stage cycle --set dem.probe_install=wished_in_place"
+                   " --set cycle.advance_max=0.3 --out " + out2.string());
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  EXPECT_NE(r2.err.find("installed state loaded from the cache"), std::string::npos) << r2.err;
+  auto j2 = nlohmann::json::parse(std::ifstream(out2 / "summary.json"));
+  EXPECT_EQ(j2["install"]["source"].get<std::string>().rfind("cache ", 0), 0u) << j2["install"].dump();
+  EXPECT_EQ(j2["install"]["removed_grains"], j["install"]["removed_grains"]);
+  EXPECT_EQ(j2["stages"], j["stages"]);
+  EXPECT_EQ(j2["work"], j["work"]);
 }
