@@ -11,11 +11,13 @@ BURROW=${BURROW:-build/src/cli/burrow}
 THREADS=${THREADS:-1}
 [ -x "$BURROW" ] || { echo "dem_reference_data: $BURROW not found: build first (bash scripts/main.sh)" >&2; exit 2; }
 
-# the compaction of each gravity (docs/dem_cycle.md): 15 g needs stiffer grains to keep overlaps < 5 %
+# the compaction of each gravity (docs/dem_cycle.md): the grains' stiffness while the probe moves
+# follows the forces (~N) so that overlaps stay under dem.max_overlap; 1/6 g: softer (larger time
+# step), 15 g: stiffer bed (else refused: > 1 % static overlap) and probe stages
 declare -A SETS=(
-  [N1_6]="--set gravity.N=1/6"
+  [N1_6]="--set gravity.N=1/6 --set dem.probe_stiffness_scale=0.02"
   [N1]="--set gravity.N=1"
-  [N15]="--set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.1"
+  [N15]="--set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.4"
 )
 
 run() {
