@@ -333,6 +333,25 @@ void Rebuild(const DemModel& model, DemState& s, DemWorkspace& ws, int nt) {
   PrepareBlocks(s, ws, nt);
 }
 
+// The probe's bounding cylinder: the vertical cylinder about part 0's axis that holds every part
+// (the engine's quick reject for probe contacts and the reference of far-field freezing).
+struct ProbeBounds {
+  double x = 0.0, y = 0.0;                       ///< [m] axis
+  double z_min = INFINITY, z_max = -INFINITY;    ///< [m]
+  double rho = 0.0;                              ///< [m] radius
+};
+
+ProbeBounds BoundsOf(const ProbePart* parts, int n_parts) {
+  ProbeBounds b;
+  for (int p = 0; p < n_parts; ++p) {
+    b.z_min = std::min(b.z_min, parts[p].z_min), b.z_max = std::max(b.z_max, parts[p].z_max);
+    b.rho = std::max(b.rho, parts[p].rho_max + std::hypot(parts[p].axis_x - parts[0].axis_x,
+                                                          parts[p].axis_y - parts[0].axis_y));
+  }
+  if (n_parts) b.x = parts[0].axis_x, b.y = parts[0].axis_y;
+  return b;
+}
+
 struct ForceStats {
   double max_ratio = 0.0;
   std::int64_t contacts = 0;
@@ -413,8 +432,13 @@ template <bool kRot, bool kTang>
 // in-block pair) and sweeps its rows, accumulating directly into F_i and F_j. At the end of row i
 // every contribution to i is in (all pairs naming i have i' <= i), so its walls and its half kick
 // follow at once. Bit-identical for any thread count; no atomics, no per-thread force arrays.
+//
+// Frozen grains (fr != nullptr, fr[i] = 1; engine.h): pairs of two frozen grains are skipped (no
+// force, history untouched), a frozen grain's walls are skipped and it gets no kick. fr is null
+// when no grain is frozen: then one predictable branch per row and pair is all that differs.
 template <bool kRot, bool kTang, bool kWallTang>
-ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, int nt, bool kick) {
+ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, int nt, bool kick,
+                         const unsigned char* fr) {
   const int N = s.size();
   const ContactList& c = s.contacts;
   const int *__restrict off = c.offset.data();
@@ -447,13 +471,8 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
   double *psx = s.contacts.psx.data(), *psy = s.contacts.psy.data(), *psz = s.contacts.psz.data();
   double* pbuf = ws.part_buf.data();
   unsigned char* phit = ws.part_hit.data();
-  double bz_min = INFINITY, bz_max = -INFINITY, b_rho = 0.0;  // the probe's bounding cylinder
-  for (int p = 0; p < n_parts; ++p) {
-    bz_min = std::min(bz_min, parts[p].z_min), bz_max = std::max(bz_max, parts[p].z_max);
-    b_rho = std::max(b_rho, parts[p].rho_max + std::hypot(parts[p].axis_x - parts[0].axis_x,
-                                                           parts[p].axis_y - parts[0].axis_y));
-  }
-  const double bx = n_parts ? parts[0].axis_x : 0.0, by = n_parts ? parts[0].axis_y : 0.0;
+  const ProbeBounds bounds = BoundsOf(parts, n_parts);
+  const double bz_min = bounds.z_min, bz_max = bounds.z_max, b_rho = bounds.rho, bx = bounds.x, by = bounds.y;
   const int n_planes = int(model.spec.planes.size());
   const int n_walls = model.n_walls();
   const PlaneWall* planes = model.spec.planes.data();
@@ -471,7 +490,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
       for (int i = bs[b]; i < bs[b + 1]; ++i)
         for (int k = xs[i]; k < off[i + 1]; ++k) {
           PairOut p;
-          if (!EvalPair<kRot, kTang>(in, i, cj[k], k, max_ratio, contacts, p)) {
+          if ((fr && fr[i] && fr[cj[k]]) || !EvalPair<kRot, kTang>(in, i, cj[k], k, max_ratio, contacts, p)) {
             pd[k] = -1.0;  // not touching
             continue;
           }
@@ -502,10 +521,12 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
         double Fx = fx[i], Fy = fy[i], Fz = fz[i];
         double Tx = 0.0, Ty = 0.0, Tz = 0.0;
         if constexpr (kRot) Tx = tx[i], Ty = ty[i], Tz = tz[i];
+        const bool fi = fr && fr[i];  // frozen: no pairs with frozen grains, no walls, no kick
         // own row, in-block part: both sides at once
         for (int k = off[i]; k < xs[i]; ++k) {
           const int j = cj[k];
           PairOut p;
+          if (fi && fr[j]) continue;
           if (!EvalPair<kRot, kTang>(in, i, j, k, max_ratio, contacts, p)) continue;
           Fx += p.fx, Fy += p.fy, Fz += p.fz;
           fx[j] -= p.fx, fy[j] -= p.fy, fz[j] -= p.fz;
@@ -525,7 +546,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
           }
         }
         // walls
-        for (int w = 0; w < n_walls; ++w) {
+        for (int w = 0, nw_i = fi ? 0 : n_walls; w < nw_i; ++w) {
           double nx, ny, nz, delta;  // n from the particle to the wall
           if (w < n_planes) {
             const PlaneWall& pl = planes[w];
@@ -613,7 +634,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
         }
         fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
         if constexpr (kRot) tx[i] = Tx, ty[i] = Ty, tz[i] = Tz;
-        if (kick) {
+        if (kick && !fi) {
           // no later row reads v_i or w_i (rows i' > i name only j > i'), so the kick can go now
           double a = half_dt / mi;
           vx[i] += a * Fx;
@@ -632,7 +653,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
   return ForceStats{max_ratio, contacts};
 }
 
-using ForceFn = ForceStats (*)(const DemModel&, DemState&, DemWorkspace&, int, bool);
+using ForceFn = ForceStats (*)(const DemModel&, DemState&, DemWorkspace&, int, bool, const unsigned char*);
 
 ForceFn SelectForces(const DemModel& m) {
   // skip what the scene does not need: rotation, tangential history (pairs, walls)
@@ -651,8 +672,8 @@ struct DriftStats {
 };
 
 // opening half kick v += dt/2 F/m (w += dt/2 T/I, I = 2/5 m r^2) fused with the drift x += dt v;
-// returns the largest squared displacement since the last rebuild
-DriftStats KickDrift(const DemModel& model, DemState& s, int nt) {
+// returns the largest squared displacement since the last rebuild; frozen grains (fr[i] = 1) stay
+DriftStats KickDrift(const DemModel& model, DemState& s, int nt, const unsigned char* fr) {
   const int N = s.size();
   const double dt = model.dt, h = 0.5 * model.dt;
   const bool rot = model.spec.rotation_free;
@@ -661,19 +682,21 @@ DriftStats KickDrift(const DemModel& model, DemState& s, int nt) {
   int bad = 0;
 #pragma omp parallel for schedule(static) num_threads(nt) reduction(max : max_d2) reduction(| : bad)
   for (int i = 0; i < N; ++i) {
-    double a = h / s.mass[i];
-    s.vx[i] += a * s.fx[i];
-    s.vy[i] += a * s.fy[i];
-    s.vz[i] += a * s.fz[i];
-    if (rot) {
-      double b = h / (0.4 * s.mass[i] * s.radius[i] * s.radius[i]);
-      s.wx[i] += b * s.tx[i];
-      s.wy[i] += b * s.ty[i];
-      s.wz[i] += b * s.tz[i];
+    if (!(fr && fr[i])) {
+      double a = h / s.mass[i];
+      s.vx[i] += a * s.fx[i];
+      s.vy[i] += a * s.fy[i];
+      s.vz[i] += a * s.fz[i];
+      if (rot) {
+        double b = h / (0.4 * s.mass[i] * s.radius[i] * s.radius[i]);
+        s.wx[i] += b * s.tx[i];
+        s.wy[i] += b * s.ty[i];
+        s.wz[i] += b * s.tz[i];
+      }
+      s.x[i] += dt * s.vx[i];
+      s.y[i] += dt * s.vy[i];
+      s.z[i] += dt * s.vz[i];
     }
-    s.x[i] += dt * s.vx[i];
-    s.y[i] += dt * s.vy[i];
-    s.z[i] += dt * s.vz[i];
     double dx = s.x[i] - c.x_ref[i], dy = s.y[i] - c.y_ref[i], dz = s.z[i] - c.z_ref[i];
     double d2 = dx * dx + dy * dy + dz * dz;
     if (!std::isfinite(d2)) bad = 1;
@@ -716,6 +739,80 @@ void SetParts(ProbeDriver* driver, double t, DemWorkspace& ws) {
   ws.probe_parts = parts.data(), ws.n_probe_parts = int(parts.size());
 }
 
+// Far-field freezing (engine.h): re-evaluates the frozen set against the probe's bounding
+// cylinder b. A grain is woken when it touches a mobile grain faster than freeze_velocity (the
+// disturbance has reached it). A mobile grain whose surface is farther than d = freeze_distance
+// from the cylinder, with |v| <= freeze_velocity and not woken, freezes (v = w = 0); a frozen
+// grain within d or woken thaws. The wake marks come from one serial sweep over the contact list
+// (O(M), at the freezing cadence), the decisions per grain: deterministic for any thread count.
+// Returns the number frozen afterwards and adds the grains thawed to *thawed.
+std::int64_t UpdateFrozen(const DemModel& model, DemState& s, DemWorkspace& ws, const ProbeBounds& b, int nt,
+                          std::int64_t* thawed) {
+  const int N = s.size();
+  const double d = model.spec.freeze_distance, v2max = model.spec.freeze_velocity * model.spec.freeze_velocity;
+  const bool rot = model.spec.rotation_free && int(s.wx.size()) == N;
+  unsigned char* fr = s.frozen.data();
+  // wake marks: the touching neighbours of every fast mobile grain
+  Fit(ws.wake, size_t(N), ws.growth);
+  std::fill(ws.wake.begin(), ws.wake.end(), 0);
+  unsigned char* wake = ws.wake.data();
+  auto fast = [&](int i) {
+    return !fr[i] && s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i] > v2max;
+  };
+  const ContactList& c = s.contacts;
+  for (int i = 0; i < N; ++i) {
+    const bool fi = fast(i);
+    for (int k = c.offset[i]; k < c.offset[i + 1]; ++k) {
+      const int j = c.j[k];
+      const bool fj = fast(j);
+      if (!fi && !fj) continue;
+      const double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i], dz = s.z[j] - s.z[i], rs = s.radius[i] + s.radius[j];
+      if (dx * dx + dy * dy + dz * dz >= rs * rs) continue;
+      if (fi) wake[j] = 1;
+      if (fj) wake[i] = 1;
+    }
+  }
+  std::int64_t n_frozen = 0, n_thawed = 0;
+#pragma omp parallel for schedule(static) num_threads(nt) reduction(+ : n_frozen, n_thawed)
+  for (int i = 0; i < N; ++i) {
+    // distance from the centre to the cylinder, against d + r (the grain's surface)
+    const double drho = std::max(0.0, std::hypot(s.x[i] - b.x, s.y[i] - b.y) - b.rho);
+    const double dz = std::max({0.0, b.z_min - s.z[i], s.z[i] - b.z_max});
+    const double reach = d + s.radius[i];
+    const bool far = drho * drho + dz * dz > reach * reach && !wake[i];
+    if (fr[i]) {
+      if (!far) fr[i] = 0, ++n_thawed;
+    } else if (far && s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i] <= v2max) {
+      fr[i] = 1;
+      s.vx[i] = s.vy[i] = s.vz[i] = 0.0;
+      if (rot) s.wx[i] = s.wy[i] = s.wz[i] = 0.0;
+    }
+    n_frozen += fr[i];
+  }
+  *thawed += n_thawed;
+  return n_frozen;
+}
+
+// [steps] the frozen set is also evaluated every this many steps (of DemState::step), so that the
+// wake front follows a disturbance that spreads between rebuilds (~2 % of a step's cost)
+constexpr std::int64_t kFreezeEvery = 50;
+
+// true when the bounding cylinder moved or grew by more than freeze_distance / 4 since the frozen
+// set was last evaluated (a frozen grain then is still more than d / 2 from every part)
+bool BoundsMoved(const DemModel& model, const DemWorkspace& ws, const ProbeBounds& b) {
+  if (!ws.freeze_ref_set) return true;
+  const double now[5] = {b.x, b.y, b.z_min, b.z_max, b.rho}, tol = 0.25 * model.spec.freeze_distance;
+  for (int k = 0; k < 5; ++k)
+    if (!(std::abs(now[k] - ws.freeze_ref[k]) <= tol)) return true;
+  return false;
+}
+
+void SetFreezeRef(DemWorkspace& ws, const ProbeBounds& b) {
+  const double now[5] = {b.x, b.y, b.z_min, b.z_max, b.rho};
+  std::copy(now, now + 5, ws.freeze_ref);
+  ws.freeze_ref_set = true;
+}
+
 }  // namespace
 
 std::string DemSummary::BriefReport() const {
@@ -723,6 +820,7 @@ std::string DemSummary::BriefReport() const {
   std::ostringstream o;
   o << "DEM: " << names[int(status)] << ", " << steps << " steps, " << rebuilds << " rebuilds, " << contacts
     << " contacts, max overlap " << max_overlap_ratio << " r, " << wall_time << " s";
+  if (freeze_updates > 0) o << ", " << frozen_end << " grains frozen at the end (mean " << frozen_mean << ")";
   if (!message.empty()) o << " (" << message << ")";
   return o.str();
 }
@@ -760,15 +858,42 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
     loads.reserve(kMaxProbeParts);
   }
   SetParts(opt.probe, s.time, ws);
+  bool rebuilt = false;
   if (!s.contacts.valid || s.contacts.offset.size() != size_t(N) + 1 || ws.pdelta.size() != s.contacts.j.size() ||
       ws.cross_start.size() != size_t(N)) {
     Rebuild(model, s, ws, nt);  // (also when the workspace does not mirror the state's list)
     ++sum.rebuilds;
+    rebuilt = true;
   } else if (ws.blocks != std::min(nt, N)) {
     PrepareBlocks(s, ws, nt);  // another thread count than the list was built for
   }
+  // far-field freezing: only with a probe in the run; otherwise every grain is mobile
+  const bool freeze = model.spec.freeze_distance > 0.0 && ws.n_probe_parts > 0;
+  std::int64_t n_frozen = 0, thawed = 0;
+  double frozen_sum = 0.0;
+  if (!freeze && !s.frozen.empty()) {
+    if (std::find(s.frozen.begin(), s.frozen.end(), 1) != s.frozen.end()) s.forces_valid = false;  // partial forces
+    s.frozen.clear();
+  }
+  auto refreeze = [&] {
+    const ProbeBounds b = BoundsOf(ws.probe_parts, ws.n_probe_parts);
+    n_frozen = UpdateFrozen(model, s, ws, b, nt, &thawed);
+    SetFreezeRef(ws, b);
+    ++sum.freeze_updates;
+  };
+  if (freeze) {
+    if (s.frozen.size() != size_t(N)) s.frozen.assign(size_t(N), 0);
+    ws.wake.reserve(size_t(N));
+    if (rebuilt || !s.forces_valid || !ws.freeze_ref_set) {
+      refreeze();
+      if (thawed > 0) s.forces_valid = false;  // a thawed grain's force is partial
+    } else {
+      n_frozen = std::count(s.frozen.begin(), s.frozen.end(), 1);
+    }
+  }
+  auto frozen_flags = [&]() -> const unsigned char* { return n_frozen > 0 ? s.frozen.data() : nullptr; };
   if (!s.forces_valid) {
-    ForceStats fs = forces(model, s, ws, nt, false);
+    ForceStats fs = forces(model, s, ws, nt, false, frozen_flags());
     sum.max_overlap_ratio = fs.max_ratio;
     sum.contacts = fs.contacts;
     s.forces_valid = true;
@@ -782,17 +907,22 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
     }
   }
   for (std::int64_t n = 0; n < opt.n_steps && sum.status == DemStatus::kOk; ++n) {
-    DriftStats ds = KickDrift(model, s, nt);
+    DriftStats ds = KickDrift(model, s, nt, frozen_flags());
     if (!ds.finite) {
       fail(DemStatus::kNonFinite, "non-finite position at step " + std::to_string(s.step + 1));
       break;
     }
-    if (ds.max_disp2 > limit2) {
+    rebuilt = ds.max_disp2 > limit2;
+    if (rebuilt) {
       Rebuild(model, s, ws, nt);
       ++sum.rebuilds;
     }
     if (opt.probe) SetParts(opt.probe, s.time + model.dt, ws);
-    ForceStats fs = forces(model, s, ws, nt, true);
+    if (freeze && ws.n_probe_parts > 0 &&
+        (rebuilt || s.step % kFreezeEvery == 0 || BoundsMoved(model, ws, BoundsOf(ws.probe_parts, ws.n_probe_parts))))
+      refreeze();
+    ForceStats fs = forces(model, s, ws, nt, true, frozen_flags());
+    frozen_sum += double(n_frozen);
     s.time += model.dt;
     ++s.step;
     ++sum.steps;
@@ -816,6 +946,8 @@ DemSummary DemAdvance(const DemModel& model, DemState& s, DemWorkspace& ws, cons
     }
   }
   if (sum.status == DemStatus::kOk && !AllFinite(s)) fail(DemStatus::kNonFinite, "non-finite velocity or force");
+  sum.frozen_end = n_frozen;
+  sum.frozen_mean = sum.steps > 0 ? frozen_sum / double(sum.steps) : double(n_frozen);
   sum.growth = ws.growth - growth0;
   sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
@@ -847,6 +979,7 @@ void SortParticles(const DemModel& model, DemState& s, DemWorkspace& ws, int thr
                   &s.wz, &s.tx, &s.ty, &s.tz})
     permute(*v, 1);
   permute(s.id, 1);
+  permute(s.frozen, 1);
   ContactList& c = s.contacts;
   for (auto* v : {&c.x_ref, &c.y_ref, &c.z_ref}) permute(*v, 1);
   const size_t nw = size_t(model.n_walls());

@@ -13,6 +13,19 @@
 // Tangential contact (LIGGGHTS hertz/history): the displacement xi is rotated into the current
 // tangent plane keeping its length, incremented by v_t dt; F_t = -S_t xi - g_t v_t, capped at
 // mu F_n (then xi is reset to match the capped force). Lever arm to the contact point: r - delta/2.
+// Far-field freezing (DemSpec::freeze_distance > 0, only while a probe driver is in the run): a
+// grain whose surface is farther than freeze_distance from the probe's bounding cylinder (the
+// vertical cylinder around all parts), with |v| <= freeze_velocity and not touching a mobile
+// grain faster than that is frozen: v = w = 0, no
+// kick or drift, its pairs with other frozen grains and its walls are not evaluated (their
+// tangential history stays as it was, valid when they thaw); a pair with a mobile grain is
+// evaluated as usual, so a frozen grain is a fixed obstacle to its mobile neighbours. The frozen
+// set is re-evaluated after the drift, before the forces, every 50 steps, at every contact-list
+// rebuild and when the bounding cylinder has moved or grown by more than freeze_distance / 4
+// since the last evaluation; a grain within the distance, or touching a mobile grain faster than
+// freeze_velocity (the disturbance has reached it: a frozen grain cannot see that itself), thaws
+// (v = 0) and gets its full force in that step.
+// The error this introduces is measured (bench/dem_skip.sh), not assumed. Off: no change at all.
 #pragma once
 
 #include <cstdint>
@@ -43,8 +56,13 @@ struct DemWorkspace {
   /// per (part, particle) p * N + i, 5 values: force on the part [N] x3, radial force [N], power [W]
   std::vector<double> part_buf;
   std::vector<unsigned char> part_hit;          ///< [N] bit p: the particle touches part p
+  std::vector<unsigned char> wake;              ///< [N] far-field freezing: touches a fast mobile grain
   ContactList old;                              ///< previous list while carrying history
   std::int64_t growth = 0;                      ///< capacity growths inside the step loop
+  /// [m] the probe's bounding cylinder at the last evaluation of the frozen set (axis x, y,
+  /// z_min, z_max, radius); freeze_ref_set false: none yet
+  double freeze_ref[5] = {0, 0, 0, 0, 0};
+  bool freeze_ref_set = false;
 };
 
 enum class DemStatus { kOk, kStoppedByObserver, kExcessiveOverlap, kNonFinite };
@@ -92,6 +110,9 @@ struct DemSummary {
   std::int64_t growth = 0;       ///< buffer capacity growths in the loop (0 when reserved enough)
   std::int64_t contacts = 0;     ///< particle-particle contacts with overlap > 0 at the end
   double max_overlap_ratio = 0;  ///< [-] largest delta / min(r_i, r_j) seen (incl. walls)
+  std::int64_t frozen_end = 0;   ///< [-] grains frozen at the end (far-field freezing; 0 when off)
+  double frozen_mean = 0;        ///< [-] grains frozen, mean over the steps of this call
+  std::int64_t freeze_updates = 0;  ///< [-] evaluations of the frozen set by this call
   double wall_time = 0;          ///< [s]
   std::string BriefReport() const;
 };

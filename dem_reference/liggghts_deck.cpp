@@ -147,6 +147,9 @@ DemModel IpModel(const Scene& sc, const BedSetup& setup) {
     spec.probe = stiffer(spec.probe, sc.dem.wall_shear_modulus);
   }
   spec.max_overlap_ratio = sc.dem.max_overlap;
+  // far-field freezing (burrow's engine only; a LIGGGHTS deck integrates every grain)
+  spec.freeze_distance = sc.dem.freeze_distance;
+  spec.freeze_velocity = sc.dem.freeze_velocity;
   return BuildDemModel(spec);
 }
 

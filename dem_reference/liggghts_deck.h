@@ -92,7 +92,7 @@ struct LiggghtsDeck {
 /// The model of the initial penetration, as `burrow dem --stage ip` builds it: the bed's
 /// real-friction model with the probe's material (the chamber wall's, friction probe.friction),
 /// grain and wall G x dem.probe_stiffness_scale when that is > 0 (the time step follows), the
-/// instability limit dem.max_overlap.
+/// instability limit dem.max_overlap, far-field freezing dem.freeze_distance / dem.freeze_velocity.
 DemModel IpModel(const Scene& scene, const BedSetup& setup);
 
 /// Builds the deck for a validated scene and its bed set-up (throws InputError: a stage other than

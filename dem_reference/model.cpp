@@ -29,6 +29,10 @@ void ValidateDemSpec(const DemSpec& s) {
   if (!(s.skin_ratio > 0.0) || !std::isfinite(s.skin_ratio)) Bad("skin_ratio", s.skin_ratio, "", "must be > 0");
   if (!(s.max_overlap_ratio > 0.0 && s.max_overlap_ratio < 1.0))
     Bad("max_overlap_ratio", s.max_overlap_ratio, "", "must be in (0, 1)");
+  if (!(s.freeze_distance >= 0.0) || !std::isfinite(s.freeze_distance))
+    Bad("freeze_distance", s.freeze_distance, " m", "must be >= 0 (0: no freezing)");
+  if (!(s.freeze_velocity >= 0.0) || !std::isfinite(s.freeze_velocity))
+    Bad("freeze_velocity", s.freeze_velocity, " m/s", "must be >= 0");
   for (size_t w = 0; w < s.planes.size(); ++w) {
     const double* n = s.planes[w].normal;
     double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);

@@ -41,6 +41,11 @@ struct DemSpec {
   double skin_ratio = 0.3;  ///< [-] Verlet skin as a multiple of r_max (> 0)
   /// [-] instability: a contact overlap beyond this fraction of the smaller radius stops the run
   double max_overlap_ratio = 0.05;
+  /// [m] far-field freezing, 0 = off (engine.h): while a probe is in the run, a grain whose surface
+  /// is farther than this from the probe's bounding cylinder (from every moving part) and slower
+  /// than freeze_velocity does not move; it thaws when it comes within this distance (>= 0)
+  double freeze_distance = 0.0;
+  double freeze_velocity = 0.0;  ///< [m/s] a grain is frozen only when |v| <= this (>= 0)
   std::vector<PlaneWall> planes;        ///< analytic plane walls
   std::vector<CylinderWall> cylinders;  ///< analytic chamber cylinders (inside)
 };

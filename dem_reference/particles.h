@@ -39,6 +39,9 @@ struct DemState {
   std::vector<int> id;             ///< stable particle id (insertion order); SortParticles permutes
   /// [rad/s] angular velocities and [N m] torques: sized N when rotation is free, empty otherwise
   std::vector<double> wx, wy, wz, tx, ty, tz;
+  /// [N] 1: the grain is frozen (far-field freezing, engine.h): it does not move (v = 0, w = 0) and
+  /// its pairs with other frozen grains and its walls are not evaluated; empty or all 0: none frozen
+  std::vector<unsigned char> frozen;
   ContactList contacts;
   /// f (and t) correspond to the current x, v. Set false (and contacts.valid = false) after moving
   /// particles by hand between DemAdvance calls.

@@ -1,6 +1,7 @@
 # the command-line tool
 add_executable(burrow
   main.cpp
+  bench_dem.cpp
   cmd_bench.cpp
   cmd_calibrate.cpp
   cmd_dataset.cpp

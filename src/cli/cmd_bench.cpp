@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/bench_dem.h"
 #include "cli/commands.h"
 #include "cli/plot.h"
 #include "common/error.h"
@@ -36,7 +37,7 @@ double Rel(double a, double ref) { return std::abs(a - ref) / std::max(std::abs(
 void AddBenchCommand(CLI::App& app) {
   struct Args {
     std::string scene = "scenes/paper.toml", out;
-    std::vector<std::string> params, sets;
+    std::vector<std::string> params, sets, against_dem;
     int repeats = 7;
   };
   auto a = std::make_shared<Args>();
@@ -46,13 +47,29 @@ void AddBenchCommand(CLI::App& app) {
       "per run and the relative error of W_tot, the advance, ER_S after SE, the SE and TPO shaft\n"
       "velocities and F_Tcyl,r,target against a tight solution (rtol = 1e-11, absolute tolerances\n"
       "1e-14 m and 1e-10 m/s). Example:\n"
-      "  burrow bench --params data/calibrated/wang2024.toml --out out/bench");
+      "  burrow bench --params data/calibrated/wang2024.toml --out out/bench\n"
+      "With --against-dem DIR...: the ROM against DEM results instead (DIR from burrow dem --stage cycle,\n"
+      "e.g. data/dem/N1): the ROM runs each DIR's scene.toml (--params, --set applied) --repeats times;\n"
+      "table of each quantity, DEM and ROM value, the ROM's error, run times and speed-up\n"
+      "(stdout; --out DIR: dem_comparison.md, dem_comparison.csv). Example:\n"
+      "  burrow bench --against-dem data/dem/N1_6 data/dem/N1 data/dem/N15 --out out/rom_vs_dem");
   cmd->add_option("--scene", a->scene, "scene file (default scenes/paper.toml)");
   cmd->add_option("--params", a->params, "parameter file(s)");
   cmd->add_option("--set", a->sets, "override a scene key: KEY=VALUE");
   cmd->add_option("--repeats", a->repeats, "runs per tolerance (median taken; default 7)")->check(CLI::Range(1, 1000));
   cmd->add_option("--out", a->out, "output folder: work_precision.csv and a figure");
+  cmd->add_option("--against-dem", a->against_dem, "DEM result folders (burrow dem --stage cycle): ROM against DEM");
   cmd->callback([a]() {
+    if (!a->against_dem.empty()) {
+      DemComparison c = CompareWithDem(a->against_dem, a->params, a->sets, a->repeats);
+      std::printf("ROM against DEM (ROM error = (ROM - DEM) / |DEM|)\n%s", c.markdown.c_str());
+      if (!a->out.empty()) {
+        EnsureDirectory(a->out);
+        WriteFileAtomic(a->out + "/dem_comparison.csv", c.csv);
+        WriteFileAtomic(a->out + "/dem_comparison.md", "# ROM against DEM\n" + c.markdown);
+      }
+      return;
+    }
     LoadedScene l = LoadSceneWithParams(a->scene, a->params, a->sets);
     // the reference is tight in the absolute tolerances too: at the default 1e-6 m/s the velocity
     // error would not shrink with rtol

@@ -326,7 +326,8 @@ const std::vector<std::string>& InstallInputKeys() {
   static const std::vector<std::string> keys = {
       "probe.cone_angle", "probe.cone_diameter", "probe.density",        "probe.friction",
       "probe.neck_length", "probe.shaft_diameter", "probe.shaft_length", "probe.tip_length",
-      "ip.depth",          "dem.probe_stiffness_scale", "dem.max_overlap", "dem.settle_max_steps"};
+      "ip.depth",          "dem.probe_stiffness_scale", "dem.max_overlap", "dem.settle_max_steps",
+      "dem.freeze_distance", "dem.freeze_velocity"};  // the settling around the probe freezes the far field
   return keys;
 }
 
@@ -429,10 +430,12 @@ bool IpStage(DemContext& c) {
   st.forces_valid = false;
   st.contacts.valid = false;
   std::int64_t steps = 0;
+  double frozen_steps = 0.0;  // [grain steps] far-field freezing (dem.freeze_distance)
   DemSummary r;
   while (steps < n_total) {
     r = DemAdvance(model, st, ws, o);
     steps += r.steps;
+    frozen_steps += r.frozen_mean * double(r.steps);
     std::fprintf(stderr, "\r  ip: depth %.4f of %.4f m, %lld steps", z_start - 1e-3 - probe.pose().z_cone_point,
                  sc.ip.depth, (long long)steps);
     if (r.status != DemStatus::kOk || g_dem_stop) break;
@@ -473,8 +476,10 @@ bool IpStage(DemContext& c) {
   c.ip = IpResult{surface - probe.pose().z_cone_point, QT_end, QS_max};
   c.summary["install"] = {{"method", "ip"}};
   c.summary["ip"] = {{"depth", surface - probe.pose().z_cone_point}, {"Q_T_end", QT_end}, {"Q_S_max", QS_max},
-                     {"work", W}, {"steps", steps}, {"surface_height", surface}};
+                     {"work", W}, {"steps", steps}, {"surface_height", surface},
+                     {"frozen_grains_mean", steps > 0 ? frozen_steps / double(steps) : 0.0}};
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.summary["ip"]["wall_time_s"] = wall;
   c.wall_time += wall;
   std::ostringstream rep;
   rep << "\nInitial penetration (DEM, " << st.size() << " grains, probe d_c " << FormatValue(sc.probe.cone_diameter)

@@ -295,6 +295,13 @@ std::vector<ParamDef> BuildTable() {
       WithUnit(Integer("dem.record_every", 100, 0, 2e9,
                        "DEM cycle time-series spacing (0: no time series, only the stage table and works)",
                        INT(dem.record_every)), "steps"),
+      Real("dem.freeze_distance", "m", 1.0, 0.0, 0.0, false, 100.0, false,
+           "far-field freezing while the probe moves (IP, cycle; 0: off): a grain whose surface is farther than "
+           "this from the probe's bounding cylinder, slower than dem.freeze_velocity and touching no faster "
+           "grain does not move until it comes within this distance or a faster grain touches it",
+           REAL(dem.freeze_distance)),
+      Real("dem.freeze_velocity", "m/s", 1.0, 1e-3, 0.0, false, 1e3, false,
+           "far-field freezing: a grain is frozen only when its speed is at most this", REAL(dem.freeze_velocity)),
   };
 }
 

@@ -130,6 +130,8 @@ struct DemSceneSpec {
   double servo_damping = {};        ///< [N s/m] actuator damping of the force-controlled anchors
   double max_stage_time = {};       ///< [s] simulated time limit of one DEM cycle stage
   int record_every = {};            ///< [steps] DEM cycle time-series spacing (0: none)
+  double freeze_distance = {};      ///< [m] far-field freezing distance from the probe (0: off)
+  double freeze_velocity = {};      ///< [m/s] far-field freezing: only grains at most this fast freeze
 };
 
 struct Scene {

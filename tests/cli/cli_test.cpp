@@ -328,3 +328,52 @@ TEST(Cli, SizingFindsAFeasibleDesignOrSaysWhichLimitBinds) {
 }
 
 }  // namespace
+
+// burrow bench --against-dem: a ROM summary relabelled as a DEM result must compare with no error
+// beyond the solver's tolerance and the same end criteria; a folder without a summary is refused
+TEST(Cli, BenchAgainstDemComparesTheSameKeys) {
+  fs::path dir = TempDir("against_dem");
+  fs::create_directories(dir);
+  const fs::path fake = dir / "N1", out = dir / "cmp";
+  auto r = Burrow("run scenes/dem_cycle.toml --no-plots --out " + fake.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(fake / "summary.json"));
+  j["engine"] = "dem";
+  j["solver"]["wall_time_s"] = 100.0;
+  std::ofstream(fake / "summary.json") << j.dump();
+  r = Burrow("bench --against-dem " + fake.string() + " --repeats 1 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| F_S,r,target | N |"));
+  std::ifstream csv(out / "dem_comparison.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "run,N,quantity,unit,dem,rom,rel_error,rom_time_s,dem_time_s,speedup");
+  int numbers = 0;
+  while (std::getline(csv, line)) {
+    // run,N,"quantity",unit,dem,rom,rel_error,...: the DEM and ROM cells are equal
+    std::vector<std::string> f;
+    std::string cell;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) f.push_back(cell), cell.clear();
+      else cell += c;
+    }
+    f.push_back(cell);
+    ASSERT_EQ(f.size(), 10u) << line;
+    // (burrow run with --out records a time series: its solver stops at the samples, so the two ROM
+    // runs agree to the solver's tolerance, not bit for bit)
+    if (f[6].empty()) {
+      EXPECT_EQ(f[4], f[5]) << line;
+    } else {
+      EXPECT_LT(std::abs(std::stod(f[6])), 1e-3) << line;
+      ++numbers;
+    }
+    EXPECT_GT(std::stod(f[9]), 1.0) << line;  // 100 s against milliseconds
+  }
+  EXPECT_GE(numbers, 12);
+  r = Burrow("bench --against-dem " + dir.string() + "/missing");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("no summary.json"));
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+}

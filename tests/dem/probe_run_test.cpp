@@ -5,10 +5,12 @@
 
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include "common/error.h"
 #include "dem_reference/bed.h"
 #include "dem_reference/probe_run.h"
+#include "settled_column.h"
 
 namespace burrow::dem {
 namespace {
@@ -50,20 +52,8 @@ struct Bed {
 // come to rest again (as a centrifuge spins up a prepared model)
 const Bed& SettledBed() {
   static Bed bed = [] {
-    DemModel m = Model(9.81);
-    BedSpec b;
-    b.n_particles = 1100;
-    b.chamber_radius = kRc;
-    b.seed = 3;
-    b.ke_ratio_stop = 1e-5;
-    Bed out;
-    out.state = InsertColumn(m, b);
-    DemWorkspace ws;
-    BedSummary sum = SettleColumn(m, b, out.state, ws, 1);
-    EXPECT_TRUE(sum.settled) << sum.run.BriefReport();
-    std::printf("bed: %d grains, %s\n", out.state.size(), sum.run.BriefReport().c_str());
-    for (int i = 0; i < out.state.size(); ++i) out.surface = std::max(out.surface, out.state.z[i] + out.state.radius[i]);
-    return out;
+    SettledColumnBed c = SettleTestColumn(Model(9.81), 1100, kRc, 3);
+    return Bed{std::move(c.state), c.surface};
   }();
   return bed;
 }
