@@ -1,9 +1,10 @@
 #include "rom/anchor.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <gsl/gsl_integration.h>
-#include <gsl/gsl_spline.h>
 
 #include "common/error.h"
 #include "common/soil_state.h"
@@ -17,17 +18,67 @@ namespace {
 constexpr int kNodes = 56;           // tabulation nodes (error vs ForceExact < 1e-3, tested)
 constexpr double kFirstNode = 1e-7;  // [-] smallest non-zero ER node: inside the elastic range
 
-struct SplineDeleter {
-  void operator()(gsl_spline* s) const { gsl_spline_free(s); }
-};
-using Spline = std::unique_ptr<gsl_spline, SplineDeleter>;
+// Monotone cubic (Steffen 1990, A&A 239, 443: slopes of eq. 11, one-sided at the ends; the same
+// interpolant as GSL's gsl_interp_steffen) with its coefficients stored per interval. Why not
+// gsl_spline: the cycle evaluates the force ~10^4 times per cycle, and GSL's evaluation (range
+// check, type dispatch, search, error handler) cost ~250 instructions against ~40 here.
+class MonotoneCubic {
+ public:
+  MonotoneCubic() = default;
+  MonotoneCubic(const std::vector<double>& x, const std::vector<double>& y) : x_(x) {
+    const size_t n = x.size();
+    for (size_t i = 0; i + 1 < n; ++i)
+      if (!(x[i + 1] > x[i]))
+        throw NumericalError("anchor curve: spline set-up failed (force not strictly increasing in ER)");
+    std::vector<double> slope(n);  // y' at the nodes
+    slope[0] = (y[1] - y[0]) / (x[1] - x[0]);
+    slope[n - 1] = (y[n - 1] - y[n - 2]) / (x[n - 1] - x[n - 2]);
+    for (size_t i = 1; i + 1 < n; ++i) {
+      const double h = x[i + 1] - x[i], h_prev = x[i] - x[i - 1];
+      const double s = (y[i + 1] - y[i]) / h, s_prev = (y[i] - y[i - 1]) / h_prev;
+      const double p = (s_prev * h + s * h_prev) / (h_prev + h);
+      const double sign_sum = (s_prev > 0.0) - (s_prev < 0.0) + (s > 0.0) - (s < 0.0);
+      slope[i] = sign_sum * std::min(std::fabs(s_prev), std::min(std::fabs(s), 0.5 * std::fabs(p)));
+    }
+    coef_.resize(n - 1);
+    for (size_t i = 0; i + 1 < n; ++i) {
+      const double h = x[i + 1] - x[i], s = (y[i + 1] - y[i]) / h;
+      coef_[i] = {y[i], slope[i], (3 * s - 2 * slope[i] - slope[i + 1]) / h, (slope[i] + slope[i + 1] - 2 * s) / h / h};
+    }
+  }
+  /// value at x in [front, back] (the caller clamps); `guess` an interval near x's, or -1
+  double Value(double x, long guess = -1) const {
+    const size_t i = Interval(x, guess);
+    const Cubic& c = coef_[i];
+    const double dx = x - x_[i];
+    return c.c0 + dx * (c.c1 + dx * (c.c2 + dx * c.c3));
+  }
+  double Derivative(double x, long guess = -1) const {
+    const size_t i = Interval(x, guess);
+    const Cubic& c = coef_[i];
+    const double dx = x - x_[i];
+    return c.c1 + dx * (2 * c.c2 + dx * 3 * c.c3);
+  }
 
-Spline MakeSpline(const std::vector<double>& x, const std::vector<double>& y) {
-  Spline s(gsl_spline_alloc(gsl_interp_steffen, x.size()));
-  if (!s || gsl_spline_init(s.get(), x.data(), y.data(), x.size()) != 0)
-    throw NumericalError("anchor curve: spline set-up failed (force not strictly increasing in ER)");
-  return s;
-}
+ private:
+  struct Cubic {
+    double c0, c1, c2, c3;  // y_i, y'_i and the two higher Horner coefficients
+  };
+  // i with x_i <= x < x_(i+1); the last interval for x = back; from a guess by a short walk
+  size_t Interval(double x, long guess) const {
+    const long last = long(coef_.size()) - 1;
+    if (guess < 0) {
+      const size_t i = std::upper_bound(x_.begin(), x_.end(), x) - x_.begin();
+      return std::min(std::max<size_t>(i, 1), coef_.size()) - 1;
+    }
+    long i = std::min(guess, last);
+    while (i > 0 && x < x_[i]) --i;
+    while (i < last && x >= x_[i + 1]) ++i;
+    return size_t(i);
+  }
+  std::vector<double> x_;
+  std::vector<Cubic> coef_;
+};
 
 
 }  // namespace
@@ -35,10 +86,23 @@ Spline MakeSpline(const std::vector<double>& x, const std::vector<double>& y) {
 struct AnchorCurve::Impl {
   std::vector<CavityModel> cavities;
   double m = 4.0;
-  Spline force;    // F(ER)
-  Spline inverse;  // ER(F)
+  MonotoneCubic force;    // F(ER)
+  MonotoneCubic inverse;  // ER(F)
   double F_lo = 0, F_hi = 0;
+  double inv_log2_ratio = 0;  // 1 / log2 of the nodes' geometric ratio
 };
+
+namespace {
+// the node interval of ER >= 0 on the geometric nodes, to within one (Interval walks the rest):
+// log2(ER / kFirstNode) from the bits of the double, exponent plus mantissa fraction (off by
+// < 0.09, a fifth of a node spacing), which costs ~10 instructions against ~50 for std::log
+long NodeInterval(double ER, double inv_log2_ratio) {
+  if (ER < kFirstNode) return 0;
+  const uint64_t bits = std::bit_cast<uint64_t>(ER / kFirstNode);
+  const double log2_approx = double(int(bits >> 52) - 1023) + double(bits & ((uint64_t(1) << 52) - 1)) * 0x1p-52;
+  return 1 + long(log2_approx * inv_log2_ratio);
+}
+}  // namespace
 
 AnchorCurve::AnchorCurve(const Scene& scene, AnchorKind kind, double z_top, double z_bot, double a0,
                          double ER_table_max)
@@ -66,7 +130,9 @@ AnchorCurve::AnchorCurve(const Scene& scene, AnchorKind kind, double z_top, doub
     // sits deeper, in soil the cone has just compressed, and is not capped
     pt.p_w = kind == AnchorKind::Shaft ? scene.rom.wedge_factor * st.sigma_v : INFINITY;
     CavitySoil cs{st.strength.phi, st.strength.psi, 0.0, st.G, soil.poisson, pt.p0};
-    impl_->cavities.push_back(MakeCavityModel(CavityGeometry::Cylinder, cs));
+    // no inverse table: the curve's nodes are solved in one ascending sweep (CavityPressures),
+    // which costs less than the table's 77 evaluations of the closed form
+    impl_->cavities.push_back(MakeCavityModel(CavityGeometry::Cylinder, cs, CavityInverse::None));
     pt.p_lim = LimitPressure(impl_->cavities.back());
     points_.push_back(pt);
   }
@@ -76,11 +142,16 @@ AnchorCurve::AnchorCurve(const Scene& scene, AnchorKind kind, double z_top, doub
   std::vector<double> er(kNodes), f(kNodes);
   er[0] = 0.0;
   double ratio = std::pow(ER_table_max / kFirstNode, 1.0 / (kNodes - 2));
+  impl_->inv_log2_ratio = 1.0 / std::log2(ratio);
   for (int k = 1; k < kNodes; ++k) er[k] = kFirstNode * std::pow(ratio, k - 1);
   er[kNodes - 1] = ER_table_max;
-  for (int k = 0; k < kNodes; ++k) f[k] = ForceExact(er[k]);
-  impl_->force = MakeSpline(er, f);
-  impl_->inverse = MakeSpline(f, er);
+  // the pressures of each quadrature point at all nodes, then the forces as ForceExact sums them
+  std::vector<double> ratio_k(kNodes), p(kNodes * points_.size());
+  for (int k = 0; k < kNodes; ++k) ratio_k[k] = 1.0 + er[k];
+  for (size_t i = 0; i < points_.size(); ++i) CavityPressures(impl_->cavities[i], ratio_k.data(), kNodes, &p[i * kNodes]);
+  for (int k = 0; k < kNodes; ++k) f[k] = ForceFromPressures(ratio_k[k], &p[k], kNodes);
+  impl_->force = MonotoneCubic(er, f);
+  impl_->inverse = MonotoneCubic(f, er);
   impl_->F_lo = f.front(), impl_->F_hi = f.back();
 }
 
@@ -88,26 +159,32 @@ AnchorCurve::~AnchorCurve() = default;
 AnchorCurve::AnchorCurve(AnchorCurve&&) noexcept = default;
 AnchorCurve& AnchorCurve::operator=(AnchorCurve&&) noexcept = default;
 
-double AnchorCurve::ForceExact(double ER) const {
-  double ratio = 1.0 + std::max(0.0, ER);
+double AnchorCurve::ForceFromPressures(double ratio, const double* p, size_t stride) const {
   double F = 0.0;
-  for (size_t i = 0; i < points_.size(); ++i) {
-    double p = CavityPressure(impl_->cavities[i], ratio);
-    F += points_[i].weight * 2.0 * M_PI * a0_ * ratio * SmoothMin(p, points_[i].p_w, impl_->m);
-  }
+  for (size_t i = 0; i < points_.size(); ++i)
+    F += points_[i].weight * 2.0 * M_PI * a0_ * ratio * SmoothMin(p[i * stride], points_[i].p_w, impl_->m);
   return F;
 }
 
+double AnchorCurve::ForceExact(double ER) const {
+  double ratio = 1.0 + std::max(0.0, ER);
+  std::vector<double> p(points_.size());
+  for (size_t i = 0; i < points_.size(); ++i) CavityPressures(impl_->cavities[i], &ratio, 1, &p[i]);
+  return ForceFromPressures(ratio, p.data(), 1);
+}
+
 double AnchorCurve::Force(double ER) const {
-  return gsl_spline_eval(impl_->force.get(), std::clamp(ER, 0.0, ER_max_), nullptr);
+  const double x = std::clamp(ER, 0.0, ER_max_);
+  return impl_->force.Value(x, NodeInterval(x, impl_->inv_log2_ratio));
 }
 
 double AnchorCurve::Stiffness(double ER) const {
-  return gsl_spline_eval_deriv(impl_->force.get(), std::clamp(ER, 0.0, ER_max_), nullptr);
+  const double x = std::clamp(ER, 0.0, ER_max_);
+  return impl_->force.Derivative(x, NodeInterval(x, impl_->inv_log2_ratio));
 }
 
 double AnchorCurve::Expansion(double F) const {
-  return gsl_spline_eval(impl_->inverse.get(), std::clamp(F, impl_->F_lo, impl_->F_hi), nullptr);
+  return impl_->inverse.Value(std::clamp(F, impl_->F_lo, impl_->F_hi));
 }
 
 double AnchorCurve::LimitForceOriginalArea() const {

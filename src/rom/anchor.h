@@ -63,6 +63,8 @@ class AnchorCurve {
   const std::vector<AnchorPoint>& points() const { return points_; }
 
  private:
+  // [N] F at a / a0 = ratio from the quadrature points' pressures p[i * stride] [Pa]
+  double ForceFromPressures(double ratio, const double* p, size_t stride) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   double a0_, z_top_, z_bot_, ER_max_;

@@ -7,6 +7,7 @@
 #include <gsl/gsl_roots.h>
 #include <gsl/gsl_spline.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -278,6 +279,38 @@ double SolveV(const CavityModel& M, double t) {
   return V;
 }
 
+// V at a / a_yield - 1 = t > 0 without the table: Newton on ln u(V) = ln u_target as in SolveV,
+// safeguarded by bisection in [-60, 60] (beyond, p is p1y or p_lim to rounding), started from the
+// last evaluation `last` (a neighbouring root: a table's ascending nodes cost ~3 evaluations each).
+// On return `last` holds the newest evaluation.
+struct VEvaluation {
+  double V = 0.0;
+  LogExpansion e;
+  bool valid = false;
+};
+double SolveVContinued(const CavityModel& M, double t, VEvaluation& last) {
+  const double u_target = std::log1p(t);
+  double lo = -60.0, hi = 60.0;
+  if (!last.valid) last = {0.0, ExpansionLogAtV(M, 0.0), true};
+  double V = last.V, last_step = INFINITY;
+  for (int iter = 0; iter < 200; ++iter) {
+    const LogExpansion& e = last.e;
+    const double g = std::log1p((e.u - u_target) / u_target);  // ln u(V) - ln u_target, increasing in V
+    if (g < 0.0) lo = V;
+    else hi = V;
+    const double step = -g * e.u / e.du_dR;
+    if (std::fabs(step) < 1e-9) return std::clamp(V + step, lo, hi);  // as SolveV: the error is now ~1e-18
+    // bisection when Newton would leave the bracket or does not at least halve its step
+    const bool newton = V + step > lo && V + step < hi && std::fabs(step) < 0.5 * std::fabs(last_step);
+    const double next = newton ? V + step : 0.5 * (lo + hi);
+    last_step = next - V;
+    V = next;
+    if (hi - lo < 1e-12) return V;
+    last = {V, ExpansionLogAtV(M, V), true};
+  }
+  throw NumericalError("CavityPressures: no convergence at a/a_yield - 1 = " + FormatValue(t));
+}
+
 // small-strain a / a0 - 1 in the plastic range at R = 1 + dR1 (docs/cavity.md, sec. 3):
 //   delta R^gamma + (g0 / q)(R^gamma - 1) + (xi / m) R (R^(gamma - 1) - 1) / (gamma - 1),  g0 = -ln eta
 double SmallStrainStrain(const CavityModel& M, double dR1) {
@@ -337,15 +370,35 @@ CavityModel MakeCavityModel(CavityGeometry geometry, const CavitySoil& soil, Cav
   };
   // step ln R by at most 1 and xi R by at most ~1: the series costs ~ xi R terms, so never
   // overshoot R_lim by much
-  double lo = 0.0, hi = std::min(1.0, 1.0 / M.xi);
-  while (F(hi) <= 0.0) {
+  double lo = 0.0, hi = std::min(1.0, 1.0 / M.xi), F_hi;
+  while ((F_hi = F(hi)) <= 0.0) {
     lo = hi;
     hi += std::min(1.0, 1.0 / (M.xi * std::exp(lo)));
     if (hi > 200.0)
       throw NumericalError("cavity limit pressure: no root of the Yu-Houlsby denominator for R < e^200 (xi = " +
                            FormatValue(M.xi) + ", eps0 = " + FormatValue(M.eps0) + ")");
   }
-  const double lnR_lim = Brent(F, lo, hi, 0.0, 1e-15, "cavity limit pressure");
+  // Newton in the bracket (F' = gamma R^-gamma e^(xi R) in closed form), bisection when it would
+  // leave it: ~5 evaluations of the series where Brent took ~10 (the anchors and the cone build
+  // ~30 models per cycle)
+  double L = hi, F_L = F_hi;
+  for (int iter = 0;; ++iter) {
+    if (F_L > 0.0) hi = L;
+    else lo = L;
+    const double step = -F_L / (M.gamma * std::exp(M.xi * std::exp(L) - M.gamma * L));
+    // converged quadratically: after a step below 1e-9 L the error is ~1e-18 L, under the ~1e-15
+    // rounding noise of F (waiting for a 1e-15 step instead cost ~15 more evaluations on noise)
+    if (std::fabs(step) <= 1e-9 * std::fabs(L)) {
+      L = std::clamp(L + step, lo, hi);
+      break;
+    }
+    L = L + step > lo && L + step < hi ? L + step : 0.5 * (lo + hi);
+    if (hi - lo <= 1e-15 * hi) break;
+    if (iter == 200)
+      throw NumericalError("cavity limit pressure: no convergence in [" + FormatValue(lo) + ", " + FormatValue(hi) + "]");
+    F_L = F(L);
+  }
+  const double lnR_lim = L;
   M.R_lim = std::exp(lnR_lim);
   M.p_lim = M.p1y + M.dp_dR * (M.R_lim - 1.0);  // the same R_lim - 1 as RAt, so p(V -> inf) = p_lim
   if (inverse == CavityInverse::Table) BuildTable(M);
@@ -358,6 +411,19 @@ double CavityPressure(const CavityModel& M, double x) {
   const double t = std::fma(x, 1.0 - M.delta, -1.0);  // a / a_yield - 1
   if (t <= 0.0) return M.soil.p0 + 2.0 * M.k * M.soil.G * (x - 1.0) / x;  // elastic: (a - a0)/a = (p - p0)/(2kG)
   return PressureAtV(M, SolveV(M, t));
+}
+
+void CavityPressures(const CavityModel& M, const double* x, int n, double* p) {
+  VEvaluation last;
+  for (int i = 0; i < n; ++i) {
+    RequireExpansionRatio(x[i], "CavityPressures");
+    if (std::isinf(x[i])) {
+      p[i] = M.p_lim;
+      continue;
+    }
+    const double t = std::fma(x[i], 1.0 - M.delta, -1.0);  // a / a_yield - 1
+    p[i] = t <= 0.0 ? M.soil.p0 + 2.0 * M.k * M.soil.G * (x[i] - 1.0) / x[i] : PressureAtV(M, SolveVContinued(M, t, last));
+  }
 }
 
 double CavityPressureExact(const CavityModel& M, double x) {

@@ -98,6 +98,13 @@ CavityModel MakeCavityModel(CavityGeometry geometry, const CavitySoil& soil,
 /// in ordinary soils (docs/cavity.md, sec. 4). Throws NumericalError for a_over_a0 < 1 or NaN.
 double CavityPressure(const CavityModel& model, double a_over_a0);
 
+/// [Pa] cavity pressures p[i] at expansion ratios x[i] >= 1 (i < n): the values of CavityPressure
+/// (to ~1e-15 relative), also for a model built with CavityInverse::None. Without the table each
+/// plastic root is found by Newton from the previous one, so ascending x cost ~3 evaluations of
+/// the closed form each: cheaper than building the table (77) when only a few dozen pressures of
+/// one model are needed (the anchor curves, rom/anchor.h). Throws NumericalError for x < 1 or NaN.
+void CavityPressures(const CavityModel& model, const double* x, int n, double* p);
+
 /// [-] expansion ratio a / a0 at cavity pressure p [Pa] in [p0, p_lim] (closed form; +inf at
 /// p_lim). Throws NumericalError for p outside [p0, p_lim] or NaN.
 double CavityExpansion(const CavityModel& model, double p);

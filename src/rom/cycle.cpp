@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <optional>
 
 #include "common/error.h"
@@ -20,7 +21,13 @@ namespace {
 // state and quadrature layout
 enum StateIndex { kUS, kVS, kUT, kVT, kDTip, kDShaft, kStates };
 enum WorkIndex { kWSE, kWTP, kWTO, kWTAE, kWSC, kWSR, kWTAC, kWorks };
-constexpr int kExplicitSize = int(kStates) + int(kWorks);  // the explicit method integrates both
+// The explicit stages (SE, TAE, SC, TAC) integrate one vector: the four wall states u_S, v_S, u_T,
+// v_T, then the works that have a rate there. The advances (TPO, SR only) and W_TP, W_TO, W_SR
+// (closed form) do not change in them and are left out: the vector operations, ~30 % of an
+// explicit step, are proportional to its length.
+constexpr int kExplicitStates = 4;  // kUS, kVS, kUT, kVT
+constexpr int kExplicitWorks[] = {kWSE, kWTAE, kWSC, kWTAC};
+constexpr int kExplicitSize = kExplicitStates + int(std::size(kExplicitWorks));
 // root slots (inactive slots return 1)
 enum RootSlot { kRootC2, kRootSettle, kRootPeak, kRootGeom, kRootCapacity, kRootShaftMode, kRootTipMode, kRoots };
 
@@ -58,6 +65,10 @@ struct Context {
   // shaft resistance over the SR range
   double QS0 = 0.0, QS1 = 0.0;
   double u_S_sc_start = 0.0;  // [m] shaft displacement when SC started
+  double d_tip_frozen = 0.0, d_shaft_frozen = 0.0;  // [m] the advances while the explicit method runs
+  // ShaftRelaxation at the last restart's tip advance and relaxation length: the explicit stages
+  // keep d_tip fixed, and its exp was ~5 % of their right-hand side
+  double relax_d_tip = NAN, relax_length = NAN, relax_S = 1.0;
   double relaxation_length = 0.0;  // [m] l of the shaft's relaxation in this cycle
   bool sc_done = false;
 };
@@ -146,7 +157,8 @@ struct Forces {
 
 Forces Evaluate(const Context& c, const double* y) {
   Forces f{};
-  f.F_S = SoilForce(c.shaft, y[kUS], ShaftRelaxation(c, y[kDTip]));
+  const bool same_relax = y[kDTip] == c.relax_d_tip && c.relaxation_length == c.relax_length;
+  f.F_S = SoilForce(c.shaft, y[kUS], same_relax ? c.relax_S : ShaftRelaxation(c, y[kDTip]));
   f.F_T = SoilForce(c.tip, y[kUT], TipRelaxation(c, y[kUS]));
   f.Q_T = c.stage == Stage::TPO ? QT(c, y[kDTip]) : 0.0;
   f.F_x = c.stage == Stage::TPO ? LateralConeForce(c, y[kDTip]) : 0.0;
@@ -202,19 +214,27 @@ int QuadRhs(double /*t*/, N_Vector yv, N_Vector qdot, void* data) {
   return 0;
 }
 
-// explicit RK: one vector of the states followed by the works (ERKStep has no quadratures)
-int ErkRhs(double /*t*/, N_Vector zv, N_Vector zdot, void* data) {
-  const Context& c = *static_cast<const Context*>(data);
-  const double* z = N_VGetArrayPointer(zv);
-  double* d = N_VGetArrayPointer(zdot);
-  Forces f = Evaluate(c, z);
-  WorkRates(c, f, z, d + kStates);
-  return StateRates(c, f, z, d);
+// the full state of the explicit method's vector z (the advances do not move in its stages)
+void ExpandExplicit(const Context& c, const double* z, double* y) {
+  for (int i = 0; i < kExplicitStates; ++i) y[i] = z[i];
+  y[kDTip] = c.d_tip_frozen, y[kDShaft] = c.d_shaft_frozen;
 }
 
-int Roots(double /*t*/, N_Vector yv, double* g, void* data) {
+// explicit RK: one vector of the wall states followed by the works (ERKStep has no quadratures)
+int ErkRhs(double /*t*/, N_Vector zv, N_Vector zdot, void* data) {
   const Context& c = *static_cast<const Context*>(data);
-  const double* y = N_VGetArrayPointer(yv);
+  double y[kStates], dy[kStates], q[kWorks];
+  ExpandExplicit(c, N_VGetArrayPointer(zv), y);
+  double* d = N_VGetArrayPointer(zdot);
+  Forces f = Evaluate(c, y);
+  WorkRates(c, f, y, q);
+  int flag = StateRates(c, f, y, dy);
+  for (int i = 0; i < kExplicitStates; ++i) d[i] = dy[i];
+  for (int k = 0; k < int(std::size(kExplicitWorks)); ++k) d[kExplicitStates + k] = q[kExplicitWorks[k]];
+  return flag;
+}
+
+void RootValues(const Context& c, const double* y, double* g) {
   const CycleSpec& cy = c.scene->cycle;
   for (int i = 0; i < kRoots; ++i) g[i] = 1.0;
   Forces f = Evaluate(c, y);
@@ -248,6 +268,18 @@ int Roots(double /*t*/, N_Vector yv, double* g, void* data) {
   };
   g[kRootShaftMode] = mode_root(c.shaft, y[kUS], y[kVS]);
   g[kRootTipMode] = mode_root(c.tip, y[kUT], y[kVT]);
+}
+
+int Roots(double /*t*/, N_Vector yv, double* g, void* data) {
+  RootValues(*static_cast<const Context*>(data), N_VGetArrayPointer(yv), g);
+  return 0;
+}
+
+int ErkRoots(double /*t*/, N_Vector zv, double* g, void* data) {
+  const Context& c = *static_cast<const Context*>(data);
+  double y[kStates];
+  ExpandExplicit(c, N_VGetArrayPointer(zv), y);
+  RootValues(c, y, g);
   return 0;
 }
 
@@ -285,9 +317,14 @@ Method ChooseMethod(const Context& c, const double* y, bool allow_explicit) {
 
 // Dormand-Prince's error estimate is less conservative than BDF's: at equal tolerances the end of
 // SE (the settle times) was 4x less accurate (9e-4 against 2e-4 relative to a tight solution,
-// 1/6-15 g); at 0.2x the tolerances every stage quantity is within 1.8e-4 (0.3x: 3e-4), for
+// 1/6-15 g); at 0.2x the tolerances every stage quantity is within 2e-4 (0.3x: 3e-4), for
 // 1.1-1.3x the steps.
 constexpr double kExplicitTolFactor = 0.2;
+// ERKStep's error norm is a root mean square over the vector's length. The factor above was
+// measured with all 13 states and works in the vector, of which the 5 left out now have no rate
+// and so no error: the tolerances are scaled by sqrt(13 / 8) so that the norm, and with it every
+// step, stays what it was.
+const double kExplicitNormScale = std::sqrt(double(kStates + kWorks) / kExplicitSize);
 
 class Integrator {
  public:
@@ -321,15 +358,16 @@ class Integrator {
     zatol_ = NewVector(kExplicitSize, sun_.ctx);
     N_VConst(0.0, z_.get());
     double* zat = N_VGetArrayPointer(zatol_.get());
-    for (int i = 0; i < kStates; ++i) zat[i] = kExplicitTolFactor * at[i];
-    for (int i = 0; i < kWorks; ++i) zat[kStates + i] = kExplicitTolFactor * kWorkAtol;
+    const double explicit_tol = kExplicitTolFactor * kExplicitNormScale;
+    for (int i = 0; i < kExplicitStates; ++i) zat[i] = explicit_tol * at[i];
+    for (int i = kExplicitStates; i < kExplicitSize; ++i) zat[i] = explicit_tol * kWorkAtol;
     erk_.reset(ERKStepCreate(ErkRhs, 0.0, z_.get(), sun_.ctx));
     if (!erk_) throw NumericalError("ERKStepCreate failed");
-    CheckArkFlag(ERKStepSVtolerances(erk_.get(), kExplicitTolFactor * o.rtol, zatol_.get()), "ERKStepSVtolerances");
+    CheckArkFlag(ERKStepSVtolerances(erk_.get(), explicit_tol * o.rtol, zatol_.get()), "ERKStepSVtolerances");
     CheckArkFlag(ERKStepSetTableNum(erk_.get(), ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
     CheckArkFlag(ERKStepSetUserData(erk_.get(), ctx_), "ERKStepSetUserData");
     CheckArkFlag(ERKStepSetMaxNumSteps(erk_.get(), o.max_steps), "ERKStepSetMaxNumSteps");
-    CheckArkFlag(ERKStepRootInit(erk_.get(), kRoots, Roots), "ERKStepRootInit");
+    CheckArkFlag(ERKStepRootInit(erk_.get(), kRoots, ErkRoots), "ERKStepRootInit");
     CheckArkFlag(ERKStepSetNoInactiveRootWarn(erk_.get()), "ERKStepSetNoInactiveRootWarn");
     CheckArkFlag(ERKStepSetErrHandlerFn(erk_.get(), ErrorHandler, &last_error_), "ERKStepSetErrHandlerFn");
   }
@@ -344,13 +382,16 @@ class Integrator {
   // method the new mode calls for
   void Restart() {
     Accumulate();
+    ctx_->relax_d_tip = y()[kDTip], ctx_->relax_length = ctx_->relaxation_length;
+    ctx_->relax_S = ShaftRelaxation(*ctx_, y()[kDTip]);
     method_ = ChooseMethod(*ctx_, y(), opt_.allow_explicit);
     std::array<int, kRoots> dir = RootDirections(ctx_->stage);
     if (method_ == Method::Explicit) {
       // a one-step method needs no history: it starts from the state and its last step size
       double* z = N_VGetArrayPointer(z_.get());
-      std::memcpy(z, y(), sizeof(double) * kStates);
-      std::memcpy(z + kStates, works(), sizeof(double) * kWorks);
+      std::memcpy(z, y(), sizeof(double) * kExplicitStates);
+      for (int k = 0; k < int(std::size(kExplicitWorks)); ++k) z[kExplicitStates + k] = works()[kExplicitWorks[k]];
+      ctx_->d_tip_frozen = y()[kDTip], ctx_->d_shaft_frozen = y()[kDShaft];
       CheckArkFlag(ERKStepReset(erk_.get(), t_, z_.get()), "ERKStepReset");
       CheckArkFlag(ERKStepSetRootDirection(erk_.get(), dir.data()), "ERKStepSetRootDirection");
       return;
@@ -374,8 +415,9 @@ class Integrator {
       if (flag >= 0) {
         t_ = t_reached;
         const double* z = N_VGetArrayPointer(z_.get());
-        std::memcpy(y(), z, sizeof(double) * kStates);
-        std::memcpy(N_VGetArrayPointer(q_.get()), z + kStates, sizeof(double) * kWorks);
+        std::memcpy(y(), z, sizeof(double) * kExplicitStates);
+        double* q = N_VGetArrayPointer(q_.get());
+        for (int k = 0; k < int(std::size(kExplicitWorks)); ++k) q[kExplicitWorks[k]] = z[kExplicitStates + k];
       }
       if (flag == ARK_ROOT_RETURN) {
         CheckArkFlag(ERKStepGetRootInfo(erk_.get(), found.data()), "ERKStepGetRootInfo");

@@ -462,6 +462,48 @@ TEST(Cavity, RandomSoilsAreConsistent) {
               worst_lim);
 }
 
+TEST(Cavity, PressuresWithoutTableMatchTheTableInverse) {
+  // CavityPressures (Newton continued along ascending nodes, no table) against CavityPressure
+  // (table + Newton polish) on random admissible soils, ascending and in random order
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> U(0, 1);
+  double worst = 0;
+  int built = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double phi = std::exp(std::log(0.01) + U(rng) * std::log(50 / 0.01));
+    const CavitySoil s = Soil(phi, U(rng) * phi, std::exp(U(rng) * std::log(1e9)), 0.499 * U(rng),
+                              U(rng) < 0.3 ? 0.0 : std::exp(std::log(1e-3) + U(rng) * std::log(1e5)));
+    const CavityGeometry g = U(rng) < 0.5 ? CavityGeometry::Cylinder : CavityGeometry::Sphere;
+    CavityModel M, bare;
+    try {
+      M = MakeCavityModel(g, s);
+      bare = MakeCavityModel(g, s, CavityInverse::None);
+    } catch (const InputError&) {
+      continue;
+    }
+    ++built;
+    std::vector<double> x;
+    for (double lx = 1e-10; lx < std::log(1e3); lx *= 1.3) x.push_back(std::exp(lx));
+    x.insert(x.begin(), 1.0);
+    x.push_back(std::numeric_limits<double>::infinity());
+    for (int order = 0; order < 2; ++order) {
+      if (order == 1) std::shuffle(x.begin(), x.end(), rng);
+      std::vector<double> p(x.size());
+      CavityPressures(bare, x.data(), int(x.size()), p.data());
+      for (size_t j = 0; j < x.size(); ++j) {
+        const double e = std::fabs(p[j] / CavityPressure(M, x[j]) - 1);
+        EXPECT_LT(e, 4e-16 * (std::isinf(x[j]) ? 1.0 : LogSlope(M, x[j])) + 3e-13) << "soil " << i << " x " << x[j];
+        worst = std::max(worst, e);
+      }
+    }
+  }
+  EXPECT_GT(built, 150);
+  std::printf("[ no table ] %d soils; max rel. dev. from CavityPressure %.3g\n", built, worst);
+  const CavityModel M = MakeCavityModel(CavityGeometry::Cylinder, Soil(35, 5, 300, 0.3), CavityInverse::None);
+  double x = 0.5, p;
+  EXPECT_THROW(CavityPressures(M, &x, 1, &p), NumericalError);
+}
+
 void ExpectInputError(CavityGeometry g, const CavitySoil& s, const std::string& needle) {
   try {
     MakeCavityModel(g, s);
