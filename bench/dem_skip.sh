@@ -5,13 +5,15 @@
 #   (a) the probe installed by the IP against wished in place: installation time; the radial force
 #       of the grains on the installed shaft (first row of the peak test) and F_S,r at ER_S = 0.005;
 #   (b) far-field freezing (dem.freeze_distance) on against off: IP wall and CPU time, grains
-#       frozen, the IP's force-depth curve Q_T(z) against the unfrozen one;
+#       frozen, the IP's force-depth curve Q_T(z) against the unfrozen one; for scale, the same
+#       comparison for an unfrozen IP 0.1 % faster (how far the curve moves on any small change);
 #   (c) dem.record_every = 100 against 0 (no time series): the cycle's time.
 # The cycle runs only for a moment (dem.max_stage_time) after a short peak test (dem.peak_expansion).
 # Every configuration runs `repeats` times (interleaved); the report gives medians, wall and CPU
 # (user + sys) time, and the load average before and after.
 #
-# Usage: bench/dem_skip.sh [build_dir] [repeats] [freeze distances in m, comma-separated]
+# Usage: bench/dem_skip.sh [build_dir] [repeats] [freezing settings, comma-separated: d or d:v]
+#   d = dem.freeze_distance [m], v = dem.freeze_velocity [m/s] (default: the key's default)
 #   defaults: build, 1, 0.012,0.024
 # Writes bench/results/dem_skip.txt; run files in <build_dir>/dem_skip/.
 set -euo pipefail
@@ -80,28 +82,38 @@ def interp(x, xs, ys):
     return ys[-1]
 
 
-def first_peak_row(folder):
-    rows = list(csv.DictReader(open(f"{folder}/peak_test.csv")))
-    return float(rows[0]["F_S_r_N"]) if rows else float("nan")
+def installed_radial_force(folder):
+    """[N] median filtered F_S,r of the peak test's rows at ER_S <= 0.002 (the installed shaft)"""
+    rows = [r for r in csv.DictReader(open(f"{folder}/peak_test.csv")) if float(r["ER_S"]) <= 0.002]
+    return statistics.median(float(r["F_S_r_N"]) for r in rows) if rows else float("nan")
 
 
 bed, _, _, _ = run("bed", "bed", [])
 short_cycle = ["dem.peak_expansion=0.005", "dem.max_stage_time=0.002"]
-dists = [float(d) for d in distances.split(",") if d]
-res = {k: [] for k in ["ip_off"] + [f"ip_freeze_{d}" for d in dists] + ["inst_ip", "inst_wip", "rec100", "rec0"]}
+dists = [d for d in distances.split(",") if d]
+
+
+def freeze_sets(d):
+    dv = d.split(":")
+    return [f"dem.freeze_distance={dv[0]}"] + ([f"dem.freeze_velocity={dv[1]}"] if len(dv) > 1 else [])
+
+
+ip_velocity = 0.4  # [m/s] bench/dem_skip.toml's ip.velocity
+res = {k: [] for k in ["ip_off", "ip_perturbed"] + [f"ip_freeze_{d}" for d in dists] +
+       ["inst_ip", "inst_wip", "rec100", "rec0"]}
 for rep in range(repeats):
     res["ip_off"].append(run("ip_off", "ip", []))
+    res["ip_perturbed"].append(run("ip_perturbed", "ip", [f"ip.velocity={ip_velocity * 1.001}"]))
     for d in dists:
-        res[f"ip_freeze_{d}"].append(run(f"ip_freeze_{d}", "ip", [f"dem.freeze_distance={d}"]))
+        res[f"ip_freeze_{d}"].append(run(f"ip_freeze_{d}", "ip", freeze_sets(d)))
     res["inst_ip"].append(run("inst_ip", "cycle", short_cycle + ["dem.probe_install=ip"]))
     c = fresh_cache("wip")
     res["inst_wip"].append(run("inst_wip", "cycle", short_cycle + ["dem.probe_install=wished_in_place"], c))
     # (c) the same wished-in-place cycle with and without the time series (a second install cache
     # hit, when the installed state is cached, makes both runs the cycle alone)
-    res["rec100"].append(run("rec100", "cycle", short_cycle + ["dem.probe_install=wished_in_place",
-                                                                "dem.record_every=100"], c))
-    res["rec0"].append(run("rec0", "cycle", short_cycle + ["dem.probe_install=wished_in_place",
-                                                            "dem.record_every=0"], c))
+    longer = ["dem.peak_expansion=0.005", "dem.max_stage_time=0.02", "dem.probe_install=wished_in_place"]
+    res["rec100"].append(run("rec100", "cycle", longer + ["dem.record_every=100"], c))
+    res["rec0"].append(run("rec0", "cycle", longer + ["dem.record_every=0"], c))
 load1 = open("/proc/loadavg").read().split()[:3]
 
 med = statistics.median
@@ -116,8 +128,8 @@ L.append("")
 # (a) installation
 ip_wall = med(r[0]["ip"]["wall_time_s"] for r in res["inst_ip"])
 wip_wall = med(r[0]["install"]["wall_time_s"] for r in res["inst_wip"])
-F0_ip = med(first_peak_row(r[3]) for r in res["inst_ip"])
-F0_wip = med(first_peak_row(r[3]) for r in res["inst_wip"])
+F0_ip = med(installed_radial_force(r[3]) for r in res["inst_ip"])
+F0_wip = med(installed_radial_force(r[3]) for r in res["inst_wip"])
 Fp_ip = med(r[0]["peak_test"]["F_S_r_peak"] for r in res["inst_ip"])
 Fp_wip = med(r[0]["peak_test"]["F_S_r_peak"] for r in res["inst_wip"])
 L.append("(a) probe installation: IP (pushed to ip.depth) against wished in place (dem.probe_install)")
@@ -125,7 +137,7 @@ L.append(f"  install wall time       IP {ip_wall:.1f} s ({med(r[0]['ip']['steps'
          f"wished in place {wip_wall:.1f} s ({med(r[0]['install']['settle_steps'] for r in res['inst_wip'])} "
          f"settling steps, {med(r[0]['install']['removed_grains'] for r in res['inst_wip'])} grains removed): "
          f"saves {ip_wall - wip_wall:.1f} s ({100 * (1 - wip_wall / ip_wall):.0f} %)")
-L.append(f"  F_S,r on the installed shaft (first peak-test row)  IP {F0_ip:.4g} N, wished in place {F0_wip:.4g} N "
+L.append(f"  F_S,r on the installed shaft (peak test, ER_S <= 0.002) IP {F0_ip:.4g} N, wished in place {F0_wip:.4g} N "
          f"({100 * (F0_wip / F0_ip - 1):+.0f} %)")
 L.append(f"  F_S,r,peak to ER_S 0.005 at cycle.peak_velocity     IP {Fp_ip:.4g} N, wished in place {Fp_wip:.4g} N "
          f"({100 * (Fp_wip / Fp_ip - 1):+.0f} %)")
@@ -141,8 +153,8 @@ depth_end = off[0][0]["ip"]["depth"]
 L.append("(b) far-field freezing (dem.freeze_distance, dem.freeze_velocity = default) in the IP")
 L.append(f"  off: IP {w_off:.1f} s wall, process {c_off:.1f} s CPU, Q_T at the end "
          f"{off[0][0]['ip']['Q_T_end']:.4g} N, Q_S,max {off[0][0]['ip']['Q_S_max']:.4g} N")
-for d in dists:
-    rs = res[f"ip_freeze_{d}"]
+for d in ["perturbed"] + dists:
+    rs = res["ip_perturbed"] if d == "perturbed" else res[f"ip_freeze_{d}"]
     w, c = med(r[0]["ip"]["wall_time_s"] for r in rs), med(r[2] for r in rs)
     dd, qq = ip_curve(rs[0][3])
     # Q_T(z) against the unfrozen curve at the unfrozen run's depths, deeper than 10 % of the push
@@ -150,7 +162,10 @@ for d in dists:
     mean_off = sum(p[1] for p in pts) / len(pts)
     mean_diff = sum(p[2] - p[1] for p in pts) / len(pts)
     mean_abs = sum(abs(p[2] - p[1]) for p in pts) / len(pts)
-    L.append(f"  d = {d * 1e3:.0f} mm: IP {w:.1f} s wall ({100 * (1 - w / w_off):+.0f} % saved), {c:.1f} s CPU; "
+    dv = d.split(":")
+    name = ("unfrozen, ip.velocity x 1.001 (the scale of the differences)" if d == "perturbed" else
+            f"d = {float(dv[0]) * 1e3:.0f} mm" + (f", v = {dv[1]} m/s" if len(dv) > 1 else ""))
+    L.append(f"  {name}: IP {w:.1f} s wall ({100 * (1 - w / w_off):+.0f} % saved), {c:.1f} s CPU; "
              f"{rs[0][0]['ip']['frozen_grains_mean']:.0f} grains frozen on average of {bed['bed']['particles']}; "
              f"Q_T: mean difference {mean_diff:+.4g} N ({100 * mean_diff / mean_off:+.1f} % of the mean "
              f"{mean_off:.4g} N), mean |difference| {mean_abs:.4g} N ({100 * mean_abs / mean_off:.1f} %), "

@@ -271,7 +271,8 @@ std::vector<ParamDef> BuildTable() {
                        INT(dem.vtk_every)), "steps"),
       Choice("dem.probe_install", {"ip", "wished_in_place"}, "ip",
              "how the probe gets to ip.depth before the cycle: pushed (the initial penetration) or wished in place "
-             "(grains overlapping the closed probe removed, the bed settled around it; skips the IP)",
+             "(grains overlapping the closed probe removed, the bed settled around it; skips the IP). The ROM "
+             "follows it in the TAE target: Q_S,max = 0 without an IP",
              TEXT(dem.probe_install)),
       Real("dem.probe_stiffness_scale", "-", 1.0, 0.0, 0.0, false, 1.0, false,
            "G_scale of grains and walls while the probe moves (IP, cycle); the bed settles with "

@@ -587,7 +587,9 @@ RunSummary RunCycles(const Scene& scene, const CycleOptions& options, const Cycl
       PenetrationForces at_limit = PenetrationAt(scene, c.z_cone0 + c.advance_max);
       c.QT0 = at_start.Q_T(), c.QT1 = at_limit.Q_T();
       c.qc0 = at_start.q_c, c.qc1 = at_limit.q_c;
-      double Q_S_ref = at_start.Q_S();  // Q_S,max of the IP at this depth
+      // Q_S,max of the IP at this depth; none when the probe is wished in place (no IP, as the DEM)
+      const bool no_ip = cycle == 1 && scene.dem.probe_install == "wished_in_place";
+      double Q_S_ref = no_ip ? 0.0 : at_start.Q_S();
       if (cycle == 1) out.F_S_r_peak = F_peak, out.F_S_r_target = F_target;
 
       double work_at_stage_start = 0.0;
