@@ -69,6 +69,8 @@ struct Context {
   // ShaftRelaxation at the last restart's tip advance and relaxation length: the explicit stages
   // keep d_tip fixed, and its exp was ~5 % of their right-hand side
   double relax_d_tip = NAN, relax_length = NAN, relax_S = 1.0;
+  int root_slot[kRoots] = {};  // the root slots the integrator watches (ActiveRoots), in order
+  int active_roots = 0;
   double relaxation_length = 0.0;  // [m] l of the shaft's relaxation in this cycle
   bool sc_done = false;
 };
@@ -201,16 +203,18 @@ void WorkRates(const Context& c, const Forces& f, const double* y, double* q) {
   }
 }
 
+// (the callbacks read the serial vectors' data directly: N_VGetArrayPointer is two calls into
+// unoptimised SUNDIALS code, ~2 % of the cycle)
 int Rhs(double /*t*/, N_Vector yv, N_Vector ydot, void* data) {
   const Context& c = *static_cast<const Context*>(data);
-  const double* y = N_VGetArrayPointer(yv);
-  return StateRates(c, Evaluate(c, y), y, N_VGetArrayPointer(ydot));
+  const double* y = NV_DATA_S(yv);
+  return StateRates(c, Evaluate(c, y), y, NV_DATA_S(ydot));
 }
 
 int QuadRhs(double /*t*/, N_Vector yv, N_Vector qdot, void* data) {
   const Context& c = *static_cast<const Context*>(data);
-  const double* y = N_VGetArrayPointer(yv);
-  WorkRates(c, Evaluate(c, y), y, N_VGetArrayPointer(qdot));
+  const double* y = NV_DATA_S(yv);
+  WorkRates(c, Evaluate(c, y), y, NV_DATA_S(qdot));
   return 0;
 }
 
@@ -224,8 +228,8 @@ void ExpandExplicit(const Context& c, const double* z, double* y) {
 int ErkRhs(double /*t*/, N_Vector zv, N_Vector zdot, void* data) {
   const Context& c = *static_cast<const Context*>(data);
   double y[kStates], dy[kStates], q[kWorks];
-  ExpandExplicit(c, N_VGetArrayPointer(zv), y);
-  double* d = N_VGetArrayPointer(zdot);
+  ExpandExplicit(c, NV_DATA_S(zv), y);
+  double* d = NV_DATA_S(zdot);
   Forces f = Evaluate(c, y);
   WorkRates(c, f, y, q);
   int flag = StateRates(c, f, y, dy);
@@ -234,16 +238,29 @@ int ErkRhs(double /*t*/, N_Vector zv, N_Vector zdot, void* data) {
   return flag;
 }
 
+// which root slots the current mode watches (the others are constant 1 in RootValues)
+std::array<bool, kRoots> ActiveRoots(const Context& c) {
+  std::array<bool, kRoots> on{};
+  const Stage s = c.stage;
+  on[kRootC2] = s == Stage::SE || s == Stage::TPO || ((s == Stage::SC || s == Stage::SR) && c.tip.control == Control::Force);
+  on[kRootSettle] = on[kRootPeak] = s == Stage::SE || s == Stage::TAE;
+  on[kRootGeom] = s != Stage::SE;
+  on[kRootCapacity] = s == Stage::TPO || s == Stage::SR;
+  on[kRootShaftMode] = c.shaft.control == Control::Force && c.shaft.curve;
+  on[kRootTipMode] = c.tip.control == Control::Force && c.tip.curve;
+  return on;
+}
+
 void RootValues(const Context& c, const double* y, double* g) {
   const CycleSpec& cy = c.scene->cycle;
   for (int i = 0; i < kRoots; ++i) g[i] = 1.0;
+  const std::array<bool, kRoots> on = ActiveRoots(c);
   Forces f = Evaluate(c, y);
   bool shaft_ctrl = c.stage == Stage::SE, tip_ctrl = c.stage == Stage::TAE;
-  if (c.stage == Stage::SE || c.stage == Stage::TPO) g[kRootC2] = y[kUS] / c.g.R_S - cy.ER_S_max;
+  if (on[kRootC2] && (c.stage == Stage::SE || c.stage == Stage::TPO)) g[kRootC2] = y[kUS] / c.g.R_S - cy.ER_S_max;
   // while holding its target in SC and SR the tip anchor stops at its device limit (C6)
-  if ((c.stage == Stage::SC || c.stage == Stage::SR) && c.tip.control == Control::Force)
-    g[kRootC2] = y[kUT] / c.g.R_c - cy.ER_T_max;
-  if (shaft_ctrl || tip_ctrl) {
+  if (on[kRootC2] && (c.stage == Stage::SC || c.stage == Stage::SR)) g[kRootC2] = y[kUT] / c.g.R_c - cy.ER_T_max;
+  if (on[kRootSettle]) {
     g[kRootSettle] = (shaft_ctrl ? y[kVS] : y[kVT]) - cy.settle_velocity;
     g[kRootPeak] = shaft_ctrl ? f.a_S : f.a_T;
   }
@@ -262,24 +279,32 @@ void RootValues(const Context& c, const double* y, double* g) {
     default: break;
   }
   auto mode_root = [&](const Anchor& a, double u, double v) {
-    if (a.control != Control::Force || !a.curve) return 1.0;
     if (!a.h.unloading) return v;                    // loading -> unloading at v = 0 (moving inwards)
     return a.h.u_turn + ReloadOffset(a) - u;         // unloading -> loading past the turning point
   };
-  g[kRootShaftMode] = mode_root(c.shaft, y[kUS], y[kVS]);
-  g[kRootTipMode] = mode_root(c.tip, y[kUT], y[kVT]);
+  if (on[kRootShaftMode]) g[kRootShaftMode] = mode_root(c.shaft, y[kUS], y[kVS]);
+  if (on[kRootTipMode]) g[kRootTipMode] = mode_root(c.tip, y[kUT], y[kVT]);
+}
+
+// The integrators watch only the active slots (Context::root_slot, set at each restart): their
+// root search loops over every function at every step in unoptimised code (-O0), and a mode has
+// 1-5 of the 7. Constant functions never change sign, so the events found are the same.
+void ActiveRootValues(const Context& c, const double* y, double* g_active) {
+  double g[kRoots];
+  RootValues(c, y, g);
+  for (int i = 0; i < c.active_roots; ++i) g_active[i] = g[c.root_slot[i]];
 }
 
 int Roots(double /*t*/, N_Vector yv, double* g, void* data) {
-  RootValues(*static_cast<const Context*>(data), N_VGetArrayPointer(yv), g);
+  ActiveRootValues(*static_cast<const Context*>(data), NV_DATA_S(yv), g);
   return 0;
 }
 
 int ErkRoots(double /*t*/, N_Vector zv, double* g, void* data) {
   const Context& c = *static_cast<const Context*>(data);
   double y[kStates];
-  ExpandExplicit(c, N_VGetArrayPointer(zv), y);
-  RootValues(c, y, g);
+  ExpandExplicit(c, NV_DATA_S(zv), y);
+  ActiveRootValues(c, y, g);
   return 0;
 }
 
@@ -385,7 +410,13 @@ class Integrator {
     ctx_->relax_d_tip = y()[kDTip], ctx_->relax_length = ctx_->relaxation_length;
     ctx_->relax_S = ShaftRelaxation(*ctx_, y()[kDTip]);
     method_ = ChooseMethod(*ctx_, y(), opt_.allow_explicit);
-    std::array<int, kRoots> dir = RootDirections(ctx_->stage);
+    const std::array<int, kRoots> all_dir = RootDirections(ctx_->stage);
+    const std::array<bool, kRoots> on = ActiveRoots(*ctx_);
+    std::array<int, kRoots> dir{};
+    ctx_->active_roots = 0;
+    for (int i = 0; i < kRoots; ++i)
+      if (on[i]) dir[ctx_->active_roots] = all_dir[i], ctx_->root_slot[ctx_->active_roots++] = i;
+    const int n_roots = ctx_->active_roots;
     if (method_ == Method::Explicit) {
       // a one-step method needs no history: it starts from the state and its last step size
       double* z = N_VGetArrayPointer(z_.get());
@@ -393,7 +424,8 @@ class Integrator {
       for (int k = 0; k < int(std::size(kExplicitWorks)); ++k) z[kExplicitStates + k] = works()[kExplicitWorks[k]];
       ctx_->d_tip_frozen = y()[kDTip], ctx_->d_shaft_frozen = y()[kDShaft];
       CheckArkFlag(ERKStepReset(erk_.get(), t_, z_.get()), "ERKStepReset");
-      CheckArkFlag(ERKStepSetRootDirection(erk_.get(), dir.data()), "ERKStepSetRootDirection");
+      CheckArkFlag(ERKStepRootInit(erk_.get(), n_roots, n_roots > 0 ? ErkRoots : nullptr), "ERKStepRootInit");
+      if (n_roots > 0) CheckArkFlag(ERKStepSetRootDirection(erk_.get(), dir.data()), "ERKStepSetRootDirection");
       return;
     }
     // start from the last step size rather than CVODES' tiny default: restarts are frequent (every
@@ -403,7 +435,8 @@ class Integrator {
     CheckFlag(CVodeReInit(mem_.get(), t_, y_.get()), "CVodeReInit");
     if (h > 0.0) CheckFlag(CVodeSetInitStep(mem_.get(), 0.5 * h), "CVodeSetInitStep");
     CheckFlag(CVodeQuadReInit(mem_.get(), q_.get()), "CVodeQuadReInit");
-    CheckFlag(CVodeSetRootDirection(mem_.get(), dir.data()), "CVodeSetRootDirection");
+    CheckFlag(CVodeRootInit(mem_.get(), n_roots, n_roots > 0 ? Roots : nullptr), "CVodeRootInit");
+    if (n_roots > 0) CheckFlag(CVodeSetRootDirection(mem_.get(), dir.data()), "CVodeSetRootDirection");
   }
 
   // integrates towards t_out; returns CV_ROOT_RETURN (roots in `found`), CV_SUCCESS, or a failure
@@ -420,7 +453,9 @@ class Integrator {
         for (int k = 0; k < int(std::size(kExplicitWorks)); ++k) q[kExplicitWorks[k]] = z[kExplicitStates + k];
       }
       if (flag == ARK_ROOT_RETURN) {
-        CheckArkFlag(ERKStepGetRootInfo(erk_.get(), found.data()), "ERKStepGetRootInfo");
+        std::array<int, kRoots> active{};
+        CheckArkFlag(ERKStepGetRootInfo(erk_.get(), active.data()), "ERKStepGetRootInfo");
+        ExpandRootInfo(active, found);
         ++stats_.root_events;
         return CV_ROOT_RETURN;
       }
@@ -433,10 +468,18 @@ class Integrator {
       CheckFlag(CVodeGetQuad(mem_.get(), &tq, q_.get()), "CVodeGetQuad");
     }
     if (flag == CV_ROOT_RETURN) {
-      CheckFlag(CVodeGetRootInfo(mem_.get(), found.data()), "CVodeGetRootInfo");
+      std::array<int, kRoots> active{};
+      CheckFlag(CVodeGetRootInfo(mem_.get(), active.data()), "CVodeGetRootInfo");
+      ExpandRootInfo(active, found);
       ++stats_.root_events;
     }
     return flag;
+  }
+
+  // the integrator's root flags of the active slots, placed at their RootSlot
+  void ExpandRootInfo(const std::array<int, kRoots>& active, std::array<int, kRoots>& found) const {
+    found.fill(0);
+    for (int i = 0; i < ctx_->active_roots; ++i) found[ctx_->root_slot[i]] = active[i];
   }
 
   // adds a stage's closed-form works at its end (the next Restart passes them to the integrator)
