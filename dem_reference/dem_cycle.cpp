@@ -153,7 +153,7 @@ void DemCycleMachine::Close(const std::string& end) {
   r.work = works_.total() - work_at_stage_start_;
   records_.push_back(r);
   const bool failure = end.rfind("C", 0) != 0;
-  if (failure || stage_ == Stage::TAC) {
+  if (failure || stage_ == Stage::TAC || stage_ == setup_.last_stage) {
     finished_ = true;
     probe_.SetShaftServo(AnchorServo{});
     probe_.SetTipServo(AnchorServo{});

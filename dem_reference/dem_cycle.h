@@ -49,6 +49,7 @@ struct DemCycleSetup {
   double Q_S_max_ip = 0.0;      ///< [N] largest shaft resistance of the IP (TAE target)
   double max_stage_time = 0.0;  ///< [s] a stage that has not ended by then stops the run ("timeout")
   int record_every = 0;         ///< [steps] time-series spacing (0: none)
+  Stage last_stage = Stage::TAC;  ///< the machine stops after this stage (burrow dem --stage se: SE)
 };
 
 /// One time-series row (the columns of burrow run's timeseries.csv).

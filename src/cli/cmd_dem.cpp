@@ -545,6 +545,7 @@ bool CycleStage(DemContext& c) {
   cs.shaft_mass = sc.probe.density * M_PI * c.dims.shaft_radius * c.dims.shaft_radius * c.dims.shaft_length;
   cs.tip_mass = sc.probe.density * M_PI * c.dims.cone_radius * c.dims.cone_radius * c.dims.tip_length;
   cs.servo_damping = sc.dem.servo_damping;
+  cs.last_stage = a.stage == "se" ? Stage::SE : Stage::TAC;  // --stage se: the shaft expansion at depth only
   cs.filter_time = sc.dem.load_filter_time;
   cs.F_S_r_peak = peak.F_peak;
   cs.Q_S_max_ip = c.ip.Q_S_max;
@@ -588,7 +589,7 @@ bool CycleStage(DemContext& c) {
   out.ip = c.ip;
   out.F_S_r_peak = peak.F_peak, out.F_S_r_target = m.F_S_r_target(), out.F_Tcyl_r_target = m.F_Tcyl_r_target();
   out.stages = m.stages();
-  out.cycles_completed = m.finished() && m.status() == "ok" ? 1 : 0;
+  out.cycles_completed = m.finished() && m.status() == "ok" && m.stages().size() == 6 ? 1 : 0;
   out.advance_per_cycle = out.cycles_completed ? m.shaft_advance() : 0.0;
   out.depth_reached = surface - m.probe().pose().z_cone_point;
   out.work = m.works();
@@ -680,8 +681,9 @@ void AddDemCommand(CLI::App& app) {
   cmd->add_flag("--no-cache", a->no_cache, "neither read nor write the bed cache");
   cmd->add_flag("--no-plots", a->no_plots, "do not render figures");
   cmd->add_option("--stage", a->stage, "last stage to run: bed (prepare and report the bed), ip (then the "
-                                       "initial penetration to ip.depth, or the probe wished in place), cycle (then one burrowing cycle)")
-      ->check(CLI::IsMember({"bed", "ip", "cycle"}));
+                                       "initial penetration to ip.depth, or the probe wished in place), se (then the shaft expansion at depth: "
+                                       "the constant-velocity peak test and SE's force increments), cycle (one burrowing cycle)")
+      ->check(CLI::IsMember({"bed", "ip", "se", "cycle"}));
   cmd->callback([a]() {
     // everything that can be wrong with the input is checked before anything is written
     DemContext c{*a, LoadSceneWithParams(a->scene, a->params, a->sets), {}};
@@ -708,7 +710,7 @@ void AddDemCommand(CLI::App& app) {
     for (const auto& st : Stages()) {
       bool go_on = st.run(c);
       done.push_back(st.name);
-      if (!go_on || a->stage == st.name) break;
+      if (!go_on || a->stage == st.name || (a->stage == "se" && st.name == "cycle")) break;
     }
     // a cycle that ran to a criterion-based end reports its own status ("ok", "anchor_slip", ...)
     c.summary["status"] = c.cycle_status.empty() || c.status != "ok" ? c.status : c.cycle_status;

@@ -212,4 +212,16 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   EXPECT_EQ(j2["install"]["removed_grains"], j["install"]["removed_grains"]);
   EXPECT_EQ(j2["stages"], j["stages"]);
   EXPECT_EQ(j2["work"], j["work"]);
+
+  // --stage se: the shaft expansion at depth only (peak test, then SE), the same SE as the cycle's
+  const fs::path out3 = dir / "out3";
+  auto r3 = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
+                   " --threads 1 --no-plots --stage se --set dem.probe_install=wished_in_place"
+                   " --set cycle.advance_max=0.3 --out " + out3.string());
+  ASSERT_EQ(r3.status, 0) << r3.err;
+  auto j3 = nlohmann::json::parse(std::ifstream(out3 / "summary.json"));
+  ASSERT_EQ(j3["stages"].size(), 1u) << j3.dump(1);
+  EXPECT_EQ(j3["stages"][0], j["stages"][0]);
+  EXPECT_EQ(j3["cycles_completed"], 0);
+  EXPECT_EQ(j3["status"], "ok");
 }
