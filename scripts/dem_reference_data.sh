@@ -3,7 +3,7 @@
 # (scenes/dem_cycle.toml) at 1/6, 1 and 15 g, each with its summary, time series, peak test, bed
 # report, resolved scene and a provenance file (command, version, commit, wall time, machine).
 #   bash scripts/dem_reference_data.sh            # all three (about 1-2 h on 2 quiet cores)
-#   bash scripts/dem_reference_data.sh N1         # one of N1_6, N1, N15
+#   bash scripts/dem_reference_data.sh N1         # one of N1_6, N1, N15 (or N1_G0.4: 1 g, 15 g's stiffness)
 # Needs a built tool (scripts/main.sh builds it); BURROW=path/to/burrow and THREADS=n override.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +18,8 @@ declare -A SETS=(
   [N1_6]="--set gravity.N=1/6 --set dem.probe_stiffness_scale=0.02"
   [N1]="--set gravity.N=1"
   [N15]="--set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.4"
+  # 1 g with the 15 g run's stiffness while the probe moves: what the stiffness choice does to the forces
+  [N1_G0.4]="--set gravity.N=1 --set dem.probe_stiffness_scale=0.4"
 )
 
 run() {
@@ -51,6 +53,6 @@ PY
 tags=("$@")
 [ ${#tags[@]} -gt 0 ] || tags=(N1_6 N1 N15)
 for t in "${tags[@]}"; do
-  [ -n "${SETS[$t]:-}" ] || { echo "dem_reference_data: unknown run '$t' (N1_6, N1, N15)" >&2; exit 2; }
+  [ -n "${SETS[$t]:-}" ] || { echo "dem_reference_data: unknown run '$t' (N1_6, N1, N15, N1_G0.4)" >&2; exit 2; }
   run "$t"
 done
