@@ -104,5 +104,20 @@ TEST(Calibrate, ShippedCalibrationFileLoads) {
   EXPECT_NO_THROW(ParameterSpace space(spec.parameters));
 }
 
+// the calibration on the DEM reference data: its dataset exists and holds every target at every
+// fitted and held-out gravity (data/dem/dataset.json from burrow dataset)
+TEST(Calibrate, DemCalibrationFileHasItsData) {
+  CalibrationSpec spec = LoadCalibrationSpec(std::string(BURROW_SOURCE_DIR) + "/calibration/dem.toml");
+  ASSERT_FALSE(spec.dataset.empty());
+  Dataset data = LoadDataset(spec.dataset);
+  ASSERT_EQ(spec.validate.size(), 1u);
+  EXPECT_NEAR(spec.validate[0], 1.0, 1e-12);
+  std::vector<double> all = spec.gravities;
+  all.insert(all.end(), spec.validate.begin(), spec.validate.end());
+  for (const auto& t : spec.targets)
+    for (double N : all) EXPECT_FALSE(Find(data, t.quantity, N).empty()) << t.quantity << " at N = " << N;
+  EXPECT_NO_THROW(ParameterSpace space(spec.parameters));
+}
+
 }  // namespace
 }  // namespace burrow::calibration
