@@ -25,12 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string Fmt(const char* format, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, format, v);
-  return b;
-}
-
 // the first stage called `name` of the first cycle, or null
 const json* StageOf(const json& summary, const std::string& name) {
   if (!summary.contains("stages")) return nullptr;
@@ -93,15 +87,7 @@ json ValueOf(const json& summary, const Quantity& q) {
 std::string Cell(const json& v) {
   if (v.is_null()) return "-";
   if (v.is_string()) return v.get<std::string>();
-  return Fmt("%.4g", v.get<double>());
-}
-
-json ReadJson(const std::string& path, const std::string& what) {
-  try {
-    return json::parse(ReadTextFile(path, what));
-  } catch (const json::exception& e) {
-    throw InputError(what + " " + path + ": not valid JSON (" + e.what() + ")");
-  }
+  return FormatNumber("%.4g", v.get<double>());
 }
 
 }  // namespace
@@ -117,7 +103,7 @@ DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::ve
     if (!fs::exists(summary_path))
       throw InputError("--against-dem " + dir + ": no summary.json (a folder written by burrow dem --stage cycle)");
     if (!fs::exists(scene_path)) throw InputError("--against-dem " + dir + ": no scene.toml (the resolved scene)");
-    const json dem = ReadJson(summary_path, "DEM summary");
+    const json dem = SummaryJsonFromText(ReadTextFile(summary_path, "DEM summary"), summary_path);
     if (dem.value("engine", "") != "dem")
       throw InputError("--against-dem " + summary_path + ": engine = " + dem.value("engine", "(none)") + ", expected dem");
     LoadedScene l = LoadSceneWithParams(scene_path, params, sets);
@@ -138,19 +124,17 @@ DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::ve
     const std::string run = fs::path(dir).filename().string();
     const double N = l.scene.gravity.N;
     md << "\n### " << run << " (N = " << FormatValue(N) << ")\n\n"
-       << "DEM: " << summary_path << " (status " << dem.value("status", "?") << ", " << Fmt("%.0f", dem_time)
-       << " s); ROM: status " << r.status << ", median " << Fmt("%.3g", rom_time * 1e3) << " ms of " << repeats
-       << " runs; speed-up " << Fmt("%.3g", speedup) << "\n\n"
+       << "DEM: " << summary_path << " (status " << dem.value("status", "?") << ", " << FormatNumber("%.0f", dem_time)
+       << " s); ROM: status " << r.status << ", median " << FormatNumber("%.3g", rom_time * 1e3) << " ms of " << repeats
+       << " runs; speed-up " << FormatNumber("%.3g", speedup) << "\n\n"
        << "| quantity | unit | DEM | ROM | ROM error |\n|---|---|---|---|---|\n";
     for (const auto& q : Quantities()) {
       const json d = ValueOf(dem, q), m = ValueOf(rom, q);
       json err = nullptr;
       if (!q.text && d.is_number() && m.is_number() && std::abs(d.get<double>()) > 0.0)
         err = (m.get<double>() - d.get<double>()) / std::abs(d.get<double>());
-      DemComparisonRow row{run, N, q.name, q.unit, Cell(d), Cell(m), err.is_null() ? NAN : err.get<double>()};
-      out.rows.push_back(row);
       std::string e = err.is_null() ? (q.text && !d.is_null() ? (d == m ? "same" : "differs") : "-")
-                                    : Fmt("%+.1f %%", 100.0 * err.get<double>());
+                                    : FormatNumber("%+.1f %%", 100.0 * err.get<double>());
       md << "| " << q.name << " | " << q.unit << " | " << Cell(d) << " | " << Cell(m) << " | " << e << " |\n";
       csv << run << ',' << FormatValue(N) << ",\"" << q.name << "\"," << q.unit << ',' << Cell(d) << ',' << Cell(m)
           << ',' << (err.is_null() ? "" : FormatValue(err.get<double>())) << ',' << FormatValue(rom_time) << ','

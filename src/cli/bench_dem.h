@@ -6,17 +6,7 @@
 
 namespace burrow::cli {
 
-struct DemComparisonRow {
-  std::string run;       ///< the DEM result's folder name (e.g. N1)
-  double N = 0;          ///< [-] gravity level
-  std::string quantity;  ///< e.g. "F_S,r,target"
-  std::string unit;
-  std::string dem, rom;  ///< values as printed ("-" when a summary does not have it)
-  double rel_error = 0;  ///< [-] (ROM - DEM) / |DEM|; NaN for texts and missing values
-};
-
 struct DemComparison {
-  std::vector<DemComparisonRow> rows;
   std::string csv;       ///< run,N,quantity,unit,dem,rom,rel_error,rom_time_s,dem_time_s,speedup
   std::string markdown;  ///< one table per run
 };

@@ -79,12 +79,6 @@ std::string CacheDir(const DemArgs& a) {
   return a.out + "/.cache";
 }
 
-std::string Fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 std::string ResumeHint(const DemArgs& a) {
   std::string cmd = "burrow dem " + a.scene;
   for (const auto& p : a.params) cmd += " --params " + p;
@@ -245,40 +239,40 @@ bool BedStage(DemContext& c) {
   std::ostringstream r;
   const auto& sc = c.loaded.scene;
   r << "burrow dem: bed of " << a.scene << " at N = " << FormatValue(sc.gravity.N) << " (g = "
-    << Fmt("%.4g", sc.gravity.g) << " m/s2): " << c.status << "\n";
+    << FormatNumber("%.4g", sc.gravity.g) << " m/s2): " << c.status << "\n";
   if (c.bed_source == "cache") r << "  source             cache " << c.cache_file << " (settling skipped)\n";
   else
     r << "  source             " << c.bed_source << ": phase 1 (friction " << FormatValue(su.settle_friction) << ") "
-      << c.bed.steps[0] << " steps, " << Fmt("%.1f", c.bed.wall_time[0]) << " s; phase 2 (friction "
-      << FormatValue(su.friction) << ") " << c.bed.steps[1] << " steps, " << Fmt("%.1f", c.bed.wall_time[1])
-      << " s; simulated " << Fmt("%.3g", c.bed.state.time) << " s\n";
+      << c.bed.steps[0] << " steps, " << FormatNumber("%.1f", c.bed.wall_time[0]) << " s; phase 2 (friction "
+      << FormatValue(su.friction) << ") " << c.bed.steps[1] << " steps, " << FormatNumber("%.1f", c.bed.wall_time[1])
+      << " s; simulated " << FormatNumber("%.3g", c.bed.state.time) << " s\n";
   r << "  particles          " << c.bed.state.size() << " in " << su.zones.size() << " PRM zones:";
   for (const auto& z : su.zones)
-    r << " " << z.count << " x " << Fmt("%.3g", z.d_min * 1e3) << "-" << Fmt("%.3g", z.d_max * 1e3) << " mm";
-  r << "\n  chamber            R_c " << Fmt("%.4g", su.chamber_radius) << " m, nominal bed height "
-    << Fmt("%.4g", su.bed_height) << " m\n";
-  r << "  time step          " << Fmt("%.3g", m2.dt) << " s (" << FormatValue(sc.dem.time_step_safety)
-    << " x Rayleigh time " << Fmt("%.3g", m2.rayleigh_time) << " s)\n";
-  r << "  porosity (core)    " << Fmt("%.4f", m.porosity) << " (target " << FormatValue(su.target_porosity)
+    r << " " << z.count << " x " << FormatNumber("%.3g", z.d_min * 1e3) << "-" << FormatNumber("%.3g", z.d_max * 1e3) << " mm";
+  r << "\n  chamber            R_c " << FormatNumber("%.4g", su.chamber_radius) << " m, nominal bed height "
+    << FormatNumber("%.4g", su.bed_height) << " m\n";
+  r << "  time step          " << FormatNumber("%.3g", m2.dt) << " s (" << FormatValue(sc.dem.time_step_safety)
+    << " x Rayleigh time " << FormatNumber("%.3g", m2.rayleigh_time) << " s)\n";
+  r << "  porosity (core)    " << FormatNumber("%.4f", m.porosity) << " (target " << FormatValue(su.target_porosity)
     << " +- " << FormatValue(su.porosity_tolerance) << "); by zone";
-  for (double n : m.zone_porosity) r << " " << (n >= 0 ? Fmt("%.4f", n) : std::string("-"));
-  r << "; whole cross-section " << Fmt("%.4f", m.porosity_section);
-  r << "\n  bulk density       " << Fmt("%.1f", m.bulk_density) << " kg/m3, surface " << Fmt("%.4g", m.surface_height)
-    << " m (highest grain top " << Fmt("%.4g", m.top_height) << " m)\n";
-  r << "  coordination       " << Fmt("%.3f", m.coordination) << " (core " << Fmt("%.3f", m.coordination_core)
-    << ", rattlers " << Fmt("%.1f", 100 * m.rattler_fraction) << "%)\n";
-  r << "  K0                 " << Fmt("%.3f", m.K0) << " (contact stress tensor, core, 0.25-0.75 h); wall/plane "
-    << Fmt("%.3f", m.K0_wall) << "\n";
-  r << "  sigma_v/rho_b g z  " << Fmt("%.3f", m.stress_ratio_min) << " - " << Fmt("%.3f", m.stress_ratio_max)
+  for (double n : m.zone_porosity) r << " " << (n >= 0 ? FormatNumber("%.4f", n) : std::string("-"));
+  r << "; whole cross-section " << FormatNumber("%.4f", m.porosity_section);
+  r << "\n  bulk density       " << FormatNumber("%.1f", m.bulk_density) << " kg/m3, surface " << FormatNumber("%.4g", m.surface_height)
+    << " m (highest grain top " << FormatNumber("%.4g", m.top_height) << " m)\n";
+  r << "  coordination       " << FormatNumber("%.3f", m.coordination) << " (core " << FormatNumber("%.3f", m.coordination_core)
+    << ", rattlers " << FormatNumber("%.1f", 100 * m.rattler_fraction) << "%)\n";
+  r << "  K0                 " << FormatNumber("%.3f", m.K0) << " (contact stress tensor, core, 0.25-0.75 h); wall/plane "
+    << FormatNumber("%.3f", m.K0_wall) << "\n";
+  r << "  sigma_v/rho_b g z  " << FormatNumber("%.3f", m.stress_ratio_min) << " - " << FormatNumber("%.3f", m.stress_ratio_max)
     << " (0.25-0.75 h)\n";
-  r << "  overlap            mean " << Fmt("%.3g", 100 * m.mean_overlap_ratio) << "%, max "
-    << Fmt("%.3g", 100 * m.max_overlap_ratio) << "% of the radius (estimate " << Fmt("%.3g", 100 * su.static_overlap_estimate)
+  r << "  overlap            mean " << FormatNumber("%.3g", 100 * m.mean_overlap_ratio) << "%, max "
+    << FormatNumber("%.3g", 100 * m.max_overlap_ratio) << "% of the radius (estimate " << FormatNumber("%.3g", 100 * su.static_overlap_estimate)
     << "%)\n\n";
   r << "  z [m]    depth [m] sigma_v,plane sigma_v,tensor sigma_h,tensor sigma_r,wall rho_b g z  [Pa]\n";
   for (const auto& lv : m.levels)
-    r << "  " << Fmt("%-8.4f", lv.z) << " " << Fmt("%-9.4f", lv.depth) << " " << Fmt("%13.4g", lv.sigma_v_plane) << " "
-      << Fmt("%14.4g", lv.sigma_v) << " " << Fmt("%14.4g", lv.sigma_h) << " " << Fmt("%12.4g", lv.sigma_r_wall) << " "
-      << Fmt("%11.4g", lv.rho_b_g_depth) << "\n";
+    r << "  " << FormatNumber("%-8.4f", lv.z) << " " << FormatNumber("%-9.4f", lv.depth) << " " << FormatNumber("%13.4g", lv.sigma_v_plane) << " "
+      << FormatNumber("%14.4g", lv.sigma_v) << " " << FormatNumber("%14.4g", lv.sigma_h) << " " << FormatNumber("%12.4g", lv.sigma_r_wall) << " "
+      << FormatNumber("%11.4g", lv.rho_b_g_depth) << "\n";
   c.report += r.str();
 
   // files of this stage
@@ -391,9 +385,9 @@ bool WishedInPlaceStage(DemContext& c, double z_end) {
   std::ostringstream rep;
   rep << "\nProbe wished in place at " << FormatValue(sc.ip.depth) << " m: " << install.value("removed_grains", 0)
       << " of " << install.value("grains_before", 0) << " grains removed, settled in " << steps << " steps, KE ratio "
-      << Fmt("%.3g", install.value("ke_ratio", 0.0))
+      << FormatNumber("%.3g", install.value("ke_ratio", 0.0))
       << (install.value("settled", false) ? "" : " (not settled: dem.settle_max_steps reached)")
-      << (install["source"] == "settled" ? " (" + Fmt("%.1f", wall) + " s)" : " (from the cache)") << "\n";
+      << (install["source"] == "settled" ? " (" + FormatNumber("%.1f", wall) + " s)" : " (from the cache)") << "\n";
   c.report += rep.str();
   return true;
 }
@@ -484,11 +478,11 @@ bool IpStage(DemContext& c) {
   std::ostringstream rep;
   rep << "\nInitial penetration (DEM, " << st.size() << " grains, probe d_c " << FormatValue(sc.probe.cone_diameter)
       << " m at " << FormatValue(sc.ip.velocity) << " m/s)\n"
-      << "  depth reached      " << Fmt("%.4f", surface - probe.pose().z_cone_point) << " m of "
-      << FormatValue(sc.ip.depth) << " m (" << steps << " steps, " << Fmt("%.1f", wall) << " s)\n"
-      << "  Q_T at the end     " << Fmt("%.4g", QT_end) << " N\n"
-      << "  Q_S max            " << Fmt("%.4g", QS_max) << " N\n"
-      << "  work               " << Fmt("%.4g", W) << " J\n";
+      << "  depth reached      " << FormatNumber("%.4f", surface - probe.pose().z_cone_point) << " m of "
+      << FormatValue(sc.ip.depth) << " m (" << steps << " steps, " << FormatNumber("%.1f", wall) << " s)\n"
+      << "  Q_T at the end     " << FormatNumber("%.4g", QT_end) << " N\n"
+      << "  Q_S max            " << FormatNumber("%.4g", QS_max) << " N\n"
+      << "  work               " << FormatNumber("%.4g", W) << " J\n";
   c.report += rep.str();
   WriteFileAtomic(a.out + "/ip.csv", csv.str());
   if (!a.no_plots) {
@@ -530,7 +524,7 @@ bool CycleStage(DemContext& c) {
                             {"velocity", sc.cycle.peak_velocity}, {"ER_end", sc.dem.peak_expansion},
                             {"steps", peak.steps}, {"status", peak.status}, {"ER_reached", peak.ER_end}};
   if (peak.status == "overlap_limit")
-    c.report += "\nwarning: the constant-velocity expansion reached the overlap limit at ER_S " + Fmt("%.3f", peak.ER_end) +
+    c.report += "\nwarning: the constant-velocity expansion reached the overlap limit at ER_S " + FormatNumber("%.3f", peak.ER_end) +
                 " before its force was steady; F_S,r,peak is the largest force before it\n";
   else if (peak.status != "ok") {
     c.status = "dem_failure";
@@ -589,7 +583,8 @@ bool CycleStage(DemContext& c) {
   out.ip = c.ip;
   out.F_S_r_peak = peak.F_peak, out.F_S_r_target = m.F_S_r_target(), out.F_Tcyl_r_target = m.F_Tcyl_r_target();
   out.stages = m.stages();
-  out.cycles_completed = m.finished() && m.status() == "ok" && m.stages().size() == 6 ? 1 : 0;
+  const bool through_tac = !m.stages().empty() && m.stages().back().stage == Stage::TAC;
+  out.cycles_completed = m.finished() && m.status() == "ok" && through_tac ? 1 : 0;
   out.advance_per_cycle = out.cycles_completed ? m.shaft_advance() : 0.0;
   out.depth_reached = surface - m.probe().pose().z_cone_point;
   out.work = m.works();
@@ -620,13 +615,13 @@ bool CycleStage(DemContext& c) {
        << '\n';
   if (sc.dem.record_every > 0) WriteFileAtomic(a.out + "/timeseries.csv", ts.str());
   std::ostringstream rep;
-  rep << "\nBurrowing cycle (DEM, " << st.size() << " grains, dt " << Fmt("%.3g", model.dt) << " s, " << steps
-      << " steps, " << Fmt("%.1f", wall) << " s wall)\n"
+  rep << "\nBurrowing cycle (DEM, " << st.size() << " grains, dt " << FormatNumber("%.3g", model.dt) << " s, " << steps
+      << " steps, " << FormatNumber("%.1f", wall) << " s wall)\n"
       << StageTable(out) << "\n" << WorksText(out)
-      << "F_S,r,peak = " << Fmt("%.4g", out.F_S_r_peak) << " N (constant " << FormatValue(sc.cycle.peak_velocity)
-      << " m/s to ER_S " << FormatValue(sc.dem.peak_expansion) << "), F_S,r,target = " << Fmt("%.4g", out.F_S_r_target)
-      << " N, F_Tcyl,r,target = " << Fmt("%.4g", out.F_Tcyl_r_target) << " N\n"
-      << "advance " << Fmt("%.3f", 100 * m.shaft_advance()) << " cm, status " << out.status
+      << "F_S,r,peak = " << FormatNumber("%.4g", out.F_S_r_peak) << " N (constant " << FormatValue(sc.cycle.peak_velocity)
+      << " m/s to ER_S " << FormatValue(sc.dem.peak_expansion) << "), F_S,r,target = " << FormatNumber("%.4g", out.F_S_r_target)
+      << " N, F_Tcyl,r,target = " << FormatNumber("%.4g", out.F_Tcyl_r_target) << " N\n"
+      << "advance " << FormatNumber("%.3f", 100 * m.shaft_advance()) << " cm, status " << out.status
       << (out.message.empty() ? "" : " (" + out.message + ")") << "\n";
   c.report += rep.str();
   if (!a.no_plots) {
