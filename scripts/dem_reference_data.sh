@@ -4,6 +4,7 @@
 # report, resolved scene and a provenance file (command, version, commit, wall time, machine).
 #   bash scripts/dem_reference_data.sh            # all three (about 1-2 h on 2 quiet cores)
 #   bash scripts/dem_reference_data.sh N1         # one of N1_6, N1, N15 (or N1_G0.4: 1 g, 15 g's stiffness)
+#   bash scripts/dem_reference_data.sh wp/ps1.0   # one run of the work-precision set (wp/*, ~5-60 min each)
 # Needs a built tool (scripts/main.sh builds it); BURROW=path/to/burrow and THREADS=n override.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,10 +21,20 @@ declare -A SETS=(
   [N15]="--set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.4"
   # 1 g with the 15 g run's stiffness while the probe moves: what the stiffness choice does to the forces
   [N1_G0.4]="--set gravity.N=1 --set dem.probe_stiffness_scale=0.4"
+  # the work-precision set (issue 9, bench/work_precision_engines.py): N1 at other resolutions and
+  # skip options; wp/ps0.64 (twice as many grains) is the finest, wp/seed2 gives the packing noise
+  [wp/default]="--set gravity.N=1"
+  [wp/ps0.64]="--set gravity.N=1 --set dem.particle_scale=0.64"
+  [wp/ps1.0]="--set gravity.N=1 --set dem.particle_scale=1.0"
+  [wp/ps1.2]="--set gravity.N=1 --set dem.particle_scale=1.2"
+  [wp/dt0.1]="--set gravity.N=1 --set dem.time_step_safety=0.1"
+  [wp/dt0.4]="--set gravity.N=1 --set dem.time_step_safety=0.4"
+  [wp/freeze24]="--set gravity.N=1 --set dem.freeze_distance=0.024"
+  [wp/seed2]="--set gravity.N=1 --set dem.seed=2"
 )
 
 run() {
-  local tag=$1 out=data/dem/$1 tmp=data/dem/.$1.partial
+  local tag=$1 out=data/dem/$1 tmp=data/dem/$(dirname "$1")/.$(basename "$1").partial
   rm -rf "$tmp" && mkdir -p "$tmp"
   local cmd="$BURROW dem scenes/dem_cycle.toml --stage cycle --threads $THREADS ${SETS[$tag]} --out $tmp --no-plots"
   echo "dem_reference_data: $tag: $cmd" >&2
@@ -53,6 +64,6 @@ PY
 tags=("$@")
 [ ${#tags[@]} -gt 0 ] || tags=(N1_6 N1 N15)
 for t in "${tags[@]}"; do
-  [ -n "${SETS[$t]:-}" ] || { echo "dem_reference_data: unknown run '$t' (N1_6, N1, N15, N1_G0.4)" >&2; exit 2; }
+  [ -n "${SETS[$t]:-}" ] || { echo "dem_reference_data: unknown run '$t' (one of: ${!SETS[*]})" >&2; exit 2; }
   run "$t"
 done
