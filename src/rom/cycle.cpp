@@ -256,7 +256,7 @@ void RootValues(const Context& c, const double* y, double* g) {
   for (int i = 0; i < kRoots; ++i) g[i] = 1.0;
   const std::array<bool, kRoots> on = ActiveRoots(c);
   Forces f = Evaluate(c, y);
-  bool shaft_ctrl = c.stage == Stage::SE, tip_ctrl = c.stage == Stage::TAE;
+  const bool shaft_ctrl = c.stage == Stage::SE;  // the settle roots watch the shaft in SE, the tip in TAE
   if (on[kRootC2] && (c.stage == Stage::SE || c.stage == Stage::TPO)) g[kRootC2] = y[kUS] / c.g.R_S - cy.ER_S_max;
   // while holding its target in SC and SR the tip anchor stops at its device limit (C6)
   if (on[kRootC2] && (c.stage == Stage::SC || c.stage == Stage::SR)) g[kRootC2] = y[kUT] / c.g.R_c - cy.ER_T_max;
@@ -318,8 +318,8 @@ std::array<int, kRoots> RootDirections(Stage stage) {
 
 // The integration method of a mode. The cycle restarts at every force increment and switch (~25
 // times), and a BDF method restarts at order 1 with tiny steps: ~25 of the ~55 steps of an
-// increment were that ramp. A one-step explicit Runge-Kutta method (Dormand-Prince 5(4)) has no
-// ramp, but its stability bound |h lambda| < ~3.3 makes a stiff mode expensive: a force-controlled
+// increment were that ramp. A one-step explicit Runge-Kutta method (5th order, below) has no
+// ramp, but its stability bound (|h lambda| < ~3 on the real axis) makes a stiff mode expensive: a force-controlled
 // wall has a fast rate c/m and a slow one K_t/c, so ~S = c^2 / (m K_t) steps per increment
 // (K_t the soil's tangent stiffness). Explicit RK therefore runs the short stages (SE, TAE, SC,
 // TAC) when every force-controlled wall has S <= kMaxExplicitStiffness (the calibrated set: S =
@@ -340,11 +340,21 @@ Method ChooseMethod(const Context& c, const double* y, bool allow_explicit) {
   return stiff ? Method::Bdf : Method::Explicit;
 }
 
-// Dormand-Prince's error estimate is less conservative than BDF's: at equal tolerances the end of
-// SE (the settle times) was 4x less accurate (9e-4 against 2e-4 relative to a tight solution,
-// 1/6-15 g); at 0.2x the tolerances every stage quantity is within 2e-4 (0.3x: 3e-4), for
-// 1.1-1.3x the steps.
-constexpr double kExplicitTolFactor = 0.2;
+// The explicit method is Cash-Karp 5(4) (six stages, no FSAL) with a cubic Hermite interpolant
+// for its roots, at 0.5x the tolerances. Measured on the calibrated scene at 1/6, 1 and 15 g
+// (instructions per cycle, callgrind; the largest error of any stage quantity against a tight
+// solution, test Cycle.DefaultTolerancesMatchATightSolutionStageByStage):
+//   Dormand-Prince 5(4), Hermite degree 5, 0.2x (before)  -> 15 g 11.2 M
+//   Dormand-Prince, degree 3 (no extra right-hand sides to build the interpolant): 6.7/8.5/9.7 M
+//   ... and starting each restart from the last step:     6.5/8.1/9.6 M, error <= 1.6e-5
+//   Cash-Karp, 0.2x: 5.7/7.1/8.8 M, error <= 3.6e-5;  0.5x: 5.3/6.5/7.4 M, error <= 6.0e-5
+//   Cash-Karp, 1.0x: 5.2/6.0/7.6 M, error 2.5e-4 (SE's settle times);  Dormand-Prince 0.5x: 8.6 M
+//   at 15 g; Fehlberg 0.5x 8.6 M; Bogacki-Shampine 3(2), ARK4(3)6L, Sayfy-Aburub 4(3), Verner
+//   6(5) (16.9 M at 1 g) and ARK5(4)8L cost more.
+// The settle times of SE's increments (a velocity root) are the least accurate quantity at every
+// tolerance factor: they set the factor.
+constexpr double kExplicitTolFactor = 0.5;
+constexpr int kExplicitInterpolantDegree = 3;
 // ERKStep's error norm is a root mean square over the vector's length. The factor above was
 // measured with all 13 states and works in the vector, of which the 5 left out now have no rate
 // and so no error: the tolerances are scaled by sqrt(13 / 8) so that the norm, and with it every
@@ -389,7 +399,8 @@ class Integrator {
     erk_.reset(ERKStepCreate(ErkRhs, 0.0, z_.get(), sun_.ctx));
     if (!erk_) throw NumericalError("ERKStepCreate failed");
     CheckArkFlag(ERKStepSVtolerances(erk_.get(), explicit_tol * o.rtol, zatol_.get()), "ERKStepSVtolerances");
-    CheckArkFlag(ERKStepSetTableNum(erk_.get(), ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
+    CheckArkFlag(ERKStepSetTableNum(erk_.get(), ARKODE_CASH_KARP_6_4_5), "ERKStepSetTableNum");
+    CheckArkFlag(ERKStepSetInterpolantDegree(erk_.get(), kExplicitInterpolantDegree), "ERKStepSetInterpolantDegree");
     CheckArkFlag(ERKStepSetUserData(erk_.get(), ctx_), "ERKStepSetUserData");
     CheckArkFlag(ERKStepSetMaxNumSteps(erk_.get(), o.max_steps), "ERKStepSetMaxNumSteps");
     CheckArkFlag(ERKStepRootInit(erk_.get(), kRoots, ErkRoots), "ERKStepRootInit");
@@ -418,12 +429,16 @@ class Integrator {
       if (on[i]) dir[ctx_->active_roots] = all_dir[i], ctx_->root_slot[ctx_->active_roots++] = i;
     const int n_roots = ctx_->active_roots;
     if (method_ == Method::Explicit) {
-      // a one-step method needs no history: it starts from the state and its last step size
+      // a one-step method needs no history: it starts from the state, and from its last step
+      // size rather than ERKStep's estimate of a first step (-3 % instructions at 1 g)
       double* z = N_VGetArrayPointer(z_.get());
       std::memcpy(z, y(), sizeof(double) * kExplicitStates);
       for (int k = 0; k < int(std::size(kExplicitWorks)); ++k) z[kExplicitStates + k] = works()[kExplicitWorks[k]];
       ctx_->d_tip_frozen = y()[kDTip], ctx_->d_shaft_frozen = y()[kDShaft];
+      double h = 0.0;
+      ERKStepGetCurrentStep(erk_.get(), &h);
       CheckArkFlag(ERKStepReset(erk_.get(), t_, z_.get()), "ERKStepReset");
+      if (h > 0.0) CheckArkFlag(ERKStepSetInitStep(erk_.get(), h), "ERKStepSetInitStep");
       CheckArkFlag(ERKStepRootInit(erk_.get(), n_roots, n_roots > 0 ? ErkRoots : nullptr), "ERKStepRootInit");
       if (n_roots > 0) CheckArkFlag(ERKStepSetRootDirection(erk_.get(), dir.data()), "ERKStepSetRootDirection");
       return;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -140,6 +141,47 @@ TEST(Cycle, TightAndLooseTolerancesAgree) {
   ASSERT_EQ(b.status, "ok");
   EXPECT_NEAR(b.work.total() / a.work.total(), 1.0, 0.02);
   EXPECT_NEAR(b.advance_per_cycle / a.advance_per_cycle, 1.0, 0.02);
+}
+
+// At the default tolerances every stage quantity of the calibrated scene is within 2e-4 of a tight
+// solution (durations against the cycle's, forces against F_S,r,peak, works against W_tot,
+// expansion ratios and advances absolute, per cone diameter): the guard of any change to the
+// integration (method, tolerances, step control, interpolation) made for speed (bench/README.md).
+TEST(Cycle, DefaultTolerancesMatchATightSolutionStageByStage) {
+  const std::string root = BURROW_SOURCE_DIR;
+  for (const char* N : {"1/6", "1", "15"}) {
+    Scene s = LoadSceneWithParams(root + "/scenes/paper.toml", {root + "/data/calibrated/wang2024.toml"},
+                                  {std::string("gravity.N=") + N})
+                  .scene;
+    CycleOptions tight;
+    tight.rtol = 1e-11, tight.atol_length = 1e-14, tight.atol_velocity = 1e-10;
+    RunSummary a = RunCycles(s, tight), b = RunCycles(s);
+    ASSERT_EQ(a.status, "ok") << a.message;
+    ASSERT_EQ(b.status, "ok") << b.message;
+    ASSERT_EQ(a.stages.size(), b.stages.size());
+    const double T = a.stages.back().t_end, F = a.F_S_r_peak, W = a.work.total(), d = s.probe.cone_diameter;
+    double worst = 0.0;
+    std::string where;
+    auto check = [&](const StageRecord& x, const char* what, double va, double vb, double scale) {
+      double e = std::abs(va - vb) / scale;
+      if (e > worst) worst = e, where = std::string(StageName(x.stage)) + " " + what;
+    };
+    for (size_t i = 0; i < a.stages.size(); ++i) {
+      const StageRecord &x = a.stages[i], &y = b.stages[i];
+      EXPECT_EQ(x.end, y.end) << StageName(x.stage);
+      check(x, "duration", x.t_end - x.t_start, y.t_end - y.t_start, T);
+      check(x, "ER_S", x.ER_S_end, y.ER_S_end, 1.0);
+      check(x, "ER_T", x.ER_T_end, y.ER_T_end, 1.0);
+      check(x, "tip advance", x.tip_advance, y.tip_advance, d);
+      check(x, "shaft advance", x.shaft_advance, y.shaft_advance, d);
+      check(x, "F_S,r", x.F_S_r_end, y.F_S_r_end, F);
+      check(x, "F_Tcyl,r", x.F_Tcyl_r_end, y.F_Tcyl_r_end, F);
+      check(x, "Q_T", x.Q_T_end, y.Q_T_end, F);
+      check(x, "work", x.work, y.work, W);
+    }
+    std::printf("N = %s: largest error %.3g (%s)\n", N, worst, where.c_str());
+    EXPECT_LT(worst, 2e-4) << "N = " << N << ": " << where;
+  }
 }
 
 }  // namespace
