@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/cycle.h"
 #include "common/error.h"
@@ -90,6 +91,31 @@ std::string Cell(const json& v) {
   return FormatNumber("%.4g", v.get<double>());
 }
 
+// a DEM result folder's summary.json (checked: it exists, is a DEM summary, and the folder has its
+// resolved scene.toml); `option` names the command-line option in messages
+json ReadDemSummary(const std::string& dir, const std::string& option) {
+  const std::string summary_path = dir + "/summary.json", scene_path = dir + "/scene.toml";
+  if (!fs::exists(summary_path))
+    throw InputError(option + " " + dir + ": no summary.json (a folder written by burrow dem --stage cycle)");
+  if (!fs::exists(scene_path)) throw InputError(option + " " + dir + ": no scene.toml (the resolved scene)");
+  const json dem = SummaryJsonFromText(ReadTextFile(summary_path, "DEM summary"), summary_path);
+  if (dem.value("engine", "") != "dem")
+    throw InputError(option + " " + summary_path + ": engine = " + dem.value("engine", "(none)") + ", expected dem");
+  return dem;
+}
+
+// [s] the median wall time of `repeats` ROM runs of the scene; *last: the last run's summary
+double MedianRomTime(const Scene& scene, const rom::CycleOptions& options, int repeats, RunSummary* last) {
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    auto t0 = std::chrono::steady_clock::now();
+    *last = rom::RunCycles(scene, options);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
+  return times[times.size() / 2];
+}
+
 }  // namespace
 
 DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::vector<std::string>& params,
@@ -100,22 +126,10 @@ DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::ve
   csv << "run,N,quantity,unit,dem,rom,rel_error,rom_time_s,dem_time_s,speedup\n";
   for (const auto& dir : dirs) {
     const std::string summary_path = dir + "/summary.json", scene_path = dir + "/scene.toml";
-    if (!fs::exists(summary_path))
-      throw InputError("--against-dem " + dir + ": no summary.json (a folder written by burrow dem --stage cycle)");
-    if (!fs::exists(scene_path)) throw InputError("--against-dem " + dir + ": no scene.toml (the resolved scene)");
-    const json dem = SummaryJsonFromText(ReadTextFile(summary_path, "DEM summary"), summary_path);
-    if (dem.value("engine", "") != "dem")
-      throw InputError("--against-dem " + summary_path + ": engine = " + dem.value("engine", "(none)") + ", expected dem");
+    const json dem = ReadDemSummary(dir, "--against-dem");
     LoadedScene l = LoadSceneWithParams(scene_path, params, sets);
-    std::vector<double> times;
     RunSummary r;
-    for (int i = 0; i < repeats; ++i) {
-      auto t0 = std::chrono::steady_clock::now();
-      r = rom::RunCycles(l.scene, rom::CycleOptions{});
-      times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
-    const double rom_time = times[times.size() / 2];
+    const double rom_time = MedianRomTime(l.scene, rom::CycleOptions{}, repeats, &r);
     const json rom = ToJson(r);
     // the DEM's time for this answer: the whole burrow dem run (install, peak test, cycle; the settled
     // bed from the cache is not counted) from its summary
@@ -144,6 +158,134 @@ DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::ve
   out.csv = csv.str();
   out.markdown = md.str();
   return out;
+}
+
+const std::vector<std::string>& WorkPrecisionQuantities() {
+  static const std::vector<std::string> q = {"F_S,r,target", "F_Tcyl,r,target", "v_S,r mean in SE", "ER_T after TAE",
+                                             "W_tot"};
+  return q;
+}
+
+namespace {
+
+const Quantity& QuantityNamed(const std::string& name) {
+  for (const auto& q : Quantities())
+    if (name == q.name) return q;
+  throw std::logic_error("no comparison quantity " + name);
+}
+
+// [s] the DEM's time for the answer given a settled bed: the whole run less the bed's and the
+// installation's settling when the run did them (a later run takes both from the cache)
+double DemProbeTime(const json& dem) {
+  double t = dem.contains("solver") ? dem["solver"].value("wall_time_s", 0.0) : 0.0;
+  if (dem.contains("bed") && dem["bed"].value("source", "") == "settled" && dem["bed"].contains("settle"))
+    for (const auto& w : dem["bed"]["settle"].value("wall_time_s", json::array())) t -= w.get<double>();
+  if (dem.contains("install") && dem["install"].value("source", "") == "settled")
+    t -= dem["install"].value("wall_time_s", 0.0);
+  return std::max(t, 0.0);
+}
+
+// the point's errors against the reference summary
+void SetErrors(EnginePoint& p, const json& summary, const json& ref) {
+  p.errors.clear();
+  p.error_forces = p.error_works = p.error_max = 0.0;
+  for (const auto& name : WorkPrecisionQuantities()) {
+    const json v = ValueOf(summary, QuantityNamed(name)), r = ValueOf(ref, QuantityNamed(name));
+    double e = NAN;
+    if (v.is_number() && r.is_number() && std::abs(r.get<double>()) > 0.0)
+      e = std::abs(v.get<double>() - r.get<double>()) / std::abs(r.get<double>());
+    p.errors.push_back(e);
+    if (std::isnan(e)) continue;
+    if (name.rfind("F_", 0) == 0) p.error_forces = std::max(p.error_forces, e);
+    if (name == "W_tot") p.error_works = e;
+    p.error_max = std::max(p.error_max, e);
+  }
+}
+
+std::string Percent(double e) { return std::isnan(e) ? "-" : FormatNumber("%.1f %%", 100.0 * e); }
+
+}  // namespace
+
+WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std::vector<std::string>& dem_dirs,
+                                         const std::vector<std::string>& variants, int repeats) {
+  if (repeats < 1) throw InputError("--repeats = " + std::to_string(repeats) + ": must be >= 1");
+  const json ref = ReadDemSummary(reference, "--reference");
+  if (ref.value("status", "") != "ok" || !StageOf(ref, "TAC"))
+    throw InputError("--reference " + reference + ": the reference run must complete its cycle (status " +
+                     ref.value("status", "?") + ")");
+  WorkPrecision wp;
+  for (const auto& dir : dem_dirs) {
+    const json dem = ReadDemSummary(dir, "--against-dem");
+    EnginePoint p;
+    p.label = fs::path(dir).filename().string(), p.engine = "dem";
+    p.status = StageOf(dem, "TAC") ? "ok" : dem.value("status", "?");  // a bed off its porosity target still ran
+    p.time_s = DemProbeTime(dem);
+    SetErrors(p, dem, ref);
+    wp.points.push_back(p);
+  }
+  // the ROM on the reference's scene: its defaults and each variant, at three tolerances
+  std::vector<std::string> sets = {""};
+  sets.insert(sets.end(), variants.begin(), variants.end());
+  for (const auto& v : sets) {
+    LoadedScene l = LoadSceneWithParams(reference + "/scene.toml", v.empty() ? std::vector<std::string>{}
+                                                                             : std::vector<std::string>{v}, {});
+    for (double rtol : {1e-3, 1e-5, 1e-7}) {
+      rom::CycleOptions o;
+      o.rtol = rtol;
+      RunSummary r;
+      EnginePoint p;
+      p.time_s = MedianRomTime(l.scene, o, repeats, &r);
+      p.label = "ROM " + (v.empty() ? std::string("defaults") : fs::path(v).stem().string()) + " rtol " +
+                FormatNumber("%.0e", rtol);
+      p.engine = "rom", p.status = r.status;
+      SetErrors(p, ToJson(r), ref);
+      wp.points.push_back(p);
+    }
+  }
+  // the front: completed runs that no other completed run beats, i.e. is faster at an error at most
+  // 1 % (relative) larger, or as fast and more accurate (errors within 1 % count as the same: the
+  // ROM's tolerances move its error against the DEM by less than that)
+  constexpr double kSameError = 0.01;
+  for (auto& p : wp.points) {
+    if (p.status != "ok") continue;
+    p.pareto = true;
+    for (const auto& q : wp.points) {
+      if (&q == &p || q.status != "ok") continue;
+      const bool faster_as_good = q.time_s < p.time_s && q.error_max <= p.error_max * (1.0 + kSameError);
+      const bool as_fast_better = q.time_s <= p.time_s && q.error_max < p.error_max * (1.0 - kSameError);
+      if (faster_as_good || as_fast_better) p.pareto = false;
+    }
+  }
+  std::ostringstream csv, front, md;
+  csv << "label,engine,status,time_s";
+  for (const auto& name : WorkPrecisionQuantities()) csv << ",\"err " << name << "\"";
+  csv << ",err_forces,err_works,err_max,pareto\n";
+  md << "Errors: |value - reference| / |reference| against the DEM run " << reference
+     << "; time: DEM the probe's stages (bed and installation from the cache), ROM the median of " << repeats
+     << " runs.\n\n| run | engine | status | time [s] |";
+  for (const auto& name : WorkPrecisionQuantities()) md << " " << name << " |";
+  md << " largest | Pareto |\n|---|---|---|---|";
+  for (size_t i = 0; i < WorkPrecisionQuantities().size(); ++i) md << "---|";
+  md << "---|---|\n";
+  for (const auto& p : wp.points) {
+    csv << '"' << p.label << "\"," << p.engine << ',' << p.status << ',' << FormatValue(p.time_s);
+    md << "| " << p.label << " | " << p.engine << " | " << p.status << " | " << FormatNumber("%.3g", p.time_s) << " |";
+    for (double e : p.errors) {
+      csv << ',' << (std::isnan(e) ? "" : FormatValue(e));
+      md << ' ' << Percent(e) << " |";
+    }
+    csv << ',' << FormatValue(p.error_forces) << ',' << FormatValue(p.error_works) << ',' << FormatValue(p.error_max)
+        << ',' << (p.pareto ? 1 : 0) << '\n';
+    md << ' ' << Percent(p.error_max) << " | " << (p.pareto ? "yes" : "") << " |\n";
+  }
+  std::vector<const EnginePoint*> on_front;
+  for (const auto& p : wp.points)
+    if (p.pareto) on_front.push_back(&p);
+  std::sort(on_front.begin(), on_front.end(), [](auto* a, auto* b) { return a->time_s < b->time_s; });
+  front << "label,time_s,err_max\n";
+  for (const auto* p : on_front) front << '"' << p->label << "\"," << FormatValue(p->time_s) << ',' << FormatValue(p->error_max) << '\n';
+  wp.csv = csv.str(), wp.pareto_csv = front.str(), wp.markdown = md.str();
+  return wp;
 }
 
 }  // namespace burrow::cli

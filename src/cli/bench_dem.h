@@ -17,4 +17,35 @@ struct DemComparison {
 DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::vector<std::string>& params,
                              const std::vector<std::string>& sets, int repeats);
 
+/// One point of the work-precision study across engines: a DEM result or a ROM variant, its run
+/// time and its errors against the reference DEM run.
+struct EnginePoint {
+  std::string label;   ///< the DEM folder's name, or "ROM <params> rtol <r>"
+  std::string engine;  ///< "dem" or "rom"
+  std::string status;  ///< the run's status ("ok", or why it stopped)
+  double time_s = 0.0; ///< [s] DEM: the probe's stages (peak test, cycle) without bed and installation; ROM: median
+  std::vector<double> errors;  ///< [-] |relative error| per WorkPrecisionQuantities() entry; NaN: not available
+  double error_forces = 0.0;   ///< [-] the largest force error (F_S,r,target, F_Tcyl,r,target)
+  double error_works = 0.0;    ///< [-] |W_tot error|
+  double error_max = 0.0;      ///< [-] the largest of all
+  bool pareto = false;         ///< on the front: no other point is both faster and more accurate
+};
+
+struct WorkPrecision {
+  std::vector<EnginePoint> points;
+  std::string csv;       ///< one line per point
+  std::string pareto_csv;  ///< the front, by time
+  std::string markdown;
+};
+
+/// The quantities whose errors the study takes (names as in the comparison table).
+const std::vector<std::string>& WorkPrecisionQuantities();
+
+/// The work-precision study across engines (burrow bench --against-dem DIR... --reference REF):
+/// each DEM folder and the ROM (the reference's scene with its defaults, and with each `variants`
+/// parameter file) at rtol 1e-3, 1e-5 (the default) and 1e-7 against the DEM folder `reference`.
+/// A DEM run that stopped early is listed with its status and left off the front.
+WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std::vector<std::string>& dem_dirs,
+                                         const std::vector<std::string>& variants, int repeats);
+
 }  // namespace burrow::cli

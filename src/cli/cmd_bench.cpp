@@ -37,7 +37,8 @@ double Rel(double a, double ref) { return std::abs(a - ref) / std::max(std::abs(
 void AddBenchCommand(CLI::App& app) {
   struct Args {
     std::string scene = "scenes/paper.toml", out;
-    std::vector<std::string> params, sets, against_dem;
+    std::string reference;
+    std::vector<std::string> params, sets, against_dem, variants;
     int repeats = 7;
   };
   auto a = std::make_shared<Args>();
@@ -52,14 +53,55 @@ void AddBenchCommand(CLI::App& app) {
       "e.g. data/dem/N1): the ROM runs each DIR's scene.toml (--params, --set applied) --repeats times;\n"
       "table of each quantity, DEM and ROM value, the ROM's error, run times and speed-up\n"
       "(stdout; --out DIR: dem_comparison.md, dem_comparison.csv). Example:\n"
-      "  burrow bench --against-dem data/dem/N1_6 data/dem/N1 data/dem/N15 --out out/rom_vs_dem");
+      "  burrow bench --against-dem data/dem/N1_6 data/dem/N1 data/dem/N15 --out out/rom_vs_dem\n"
+      "With --against-dem DIR... --reference REF: the work-precision study across engines: each DEM DIR\n"
+      "(e.g. the same scene at other resolutions) and the ROM on REF's scene (its defaults and each\n"
+      "--variant parameter file, at rtol 1e-3, 1e-5, 1e-7) against the DEM run REF: run time and the\n"
+      "relative errors of F_S,r,target, F_Tcyl,r,target, v_S,r in SE, ER_T after TAE and W_tot, the\n"
+      "Pareto front (--out DIR: engines_work_precision.md, .csv, engines_pareto.csv and a log-log figure).\n"
+      "  burrow bench --against-dem data/dem/wp/* --reference data/dem/wp/ps0.64 \\\n"
+      "    --variant data/calibrated/dem_cycle.toml --out bench/results/engines");
   cmd->add_option("--scene", a->scene, "scene file (default scenes/paper.toml)");
   cmd->add_option("--params", a->params, "parameter file(s)");
   cmd->add_option("--set", a->sets, "override a scene key: KEY=VALUE");
   cmd->add_option("--repeats", a->repeats, "runs per tolerance (median taken; default 7)")->check(CLI::Range(1, 1000));
   cmd->add_option("--out", a->out, "output folder: work_precision.csv and a figure");
   cmd->add_option("--against-dem", a->against_dem, "DEM result folders (burrow dem --stage cycle): ROM against DEM");
+  cmd->add_option("--reference", a->reference, "with --against-dem: the DEM folder the work-precision study measures errors against");
+  cmd->add_option("--variant", a->variants, "with --reference: a ROM parameter file to time and measure besides the defaults (repeatable)");
   cmd->callback([a]() {
+    if (!a->reference.empty() || !a->variants.empty()) {
+      if (a->against_dem.empty()) throw InputError("--reference and --variant need --against-dem DIR...");
+      if (a->reference.empty()) throw InputError("--variant needs --reference DIR (the DEM run errors are taken against)");
+      if (!a->params.empty() || !a->sets.empty())
+        throw InputError("--reference: --params and --set do not apply (the ROM runs the reference's scene; use --variant)");
+      WorkPrecision wp = WorkPrecisionAcrossEngines(a->reference, a->against_dem, a->variants, a->repeats);
+      std::printf("Work-precision across engines\n%s", wp.markdown.c_str());
+      if (!a->out.empty()) {
+        EnsureDirectory(a->out);
+        WriteFileAtomic(a->out + "/engines_work_precision.csv", wp.csv);
+        WriteFileAtomic(a->out + "/engines_pareto.csv", wp.pareto_csv);
+        WriteFileAtomic(a->out + "/engines_work_precision.md", "# Work-precision across engines\n\n" + wp.markdown);
+        // columns: 1 label, 2 engine, 3 status, 4 time_s, 5.. the quantities' errors, then
+        // err_forces, err_works, err_max, pareto
+        const int c_max = 5 + int(WorkPrecisionQuantities().size()) + 2;
+        const std::string y = "(strcol(3) eq \"ok\" && $" + std::to_string(c_max) + " > 0 ? $" + std::to_string(c_max) + " : 1/0)";
+        auto only = [&](const char* engine) {
+          return "4:(strcol(2) eq \"" + std::string(engine) + "\" ? " + y + " : 1/0)";
+        };
+        std::string why;
+        if (!Plot(a->out, {"engines_work_precision", "Run time against error, DEM and ROM (reference: " + a->reference + ")",
+                           "run time [s]", "largest relative error of the quantity set",
+                           {{"DEM", "engines_work_precision.csv", only("dem"), "points pt 7 ps 1.5"},
+                            {"ROM", "engines_work_precision.csv", only("rom"), "points pt 5 ps 1.5"},
+                            {"Pareto front", "engines_pareto.csv", "2:3", "linespoints pt 6 ps 2.5 dt 2"},
+                            {"", "engines_work_precision.csv", only("dem") + ":1", "labels offset char 1,0.6 left font ',9'"}},
+                           true, true, "set key right top"},
+                  &why))
+          std::fprintf(stderr, "burrow: warning: figure skipped: %s\n", why.c_str());
+      }
+      return;
+    }
     if (!a->against_dem.empty()) {
       DemComparison c = CompareWithDem(a->against_dem, a->params, a->sets, a->repeats);
       std::printf("ROM against DEM (ROM error = (ROM - DEM) / |DEM|)\n%s", c.markdown.c_str());

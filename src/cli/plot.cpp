@@ -36,7 +36,8 @@ bool Plot(const std::string& dir, const PlotSpec& spec, std::string* why) {
   for (size_t i = 0; i < spec.series.size(); ++i) {
     const auto& s = spec.series[i];
     plot << (i ? ", \\\n     " : "") << Quote(s.csv) << " using " << s.using_expr << " " << s.filter << " with "
-         << s.style << " lw 2 title " << Quote(s.title);
+         << s.style << (s.style.rfind("labels", 0) == 0 ? "" : " lw 2")  // text labels take no line width
+         << (s.title.empty() ? " notitle" : " title " + Quote(s.title));
   }
   const char* text = spec.enhanced ? "enhanced" : "noenhanced";
   gp << "set terminal pngcairo " << text << " size 900,600 font 'sans,11'\nset output " << Quote(spec.name + ".png") << "\n"

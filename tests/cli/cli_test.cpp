@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
@@ -329,6 +330,20 @@ TEST(Cli, SizingFindsAFeasibleDesignOrSaysWhichLimitBinds) {
 
 }  // namespace
 
+// the cells of one CSV line (double quotes around a cell that holds commas)
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cell;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) f.push_back(cell), cell.clear();
+    else cell += c;
+  }
+  f.push_back(cell);
+  return f;
+}
+
 // burrow bench --against-dem: a ROM summary relabelled as a DEM result must compare with no error
 // beyond the solver's tolerance and the same end criteria; a folder without a summary is refused
 TEST(Cli, BenchAgainstDemComparesTheSameKeys) {
@@ -351,15 +366,7 @@ TEST(Cli, BenchAgainstDemComparesTheSameKeys) {
   int numbers = 0;
   while (std::getline(csv, line)) {
     // run,N,"quantity",unit,dem,rom,rel_error,...: the DEM and ROM cells are equal
-    std::vector<std::string> f;
-    std::string cell;
-    bool quoted = false;
-    for (char c : line) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) f.push_back(cell), cell.clear();
-      else cell += c;
-    }
-    f.push_back(cell);
+    std::vector<std::string> f = SplitCsvLine(line);
     ASSERT_EQ(f.size(), 10u) << line;
     // (burrow run with --out records a time series: its solver stops at the samples, so the two ROM
     // runs agree to the solver's tolerance, not bit for bit)
@@ -376,4 +383,82 @@ TEST(Cli, BenchAgainstDemComparesTheSameKeys) {
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("no summary.json"));
   EXPECT_EQ(Lines(r.err), 1) << r.err;
+}
+
+// burrow bench --against-dem ... --reference: the work-precision study across engines. Fake DEM
+// folders made from one ROM run: the reference itself (error 0), a "coarse" run with two values
+// changed by known factors and a run that stopped in TAE; the errors, the DEM times (bed and
+// installation settling taken off), the ROM rows and the Pareto front must follow from them.
+TEST(Cli, BenchWorkPrecisionAcrossEngines) {
+  fs::path dir = TempDir("engines");
+  fs::create_directories(dir);
+  auto r = Burrow("run scenes/dem_cycle.toml --no-plots --out " + (dir / "ref").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir / "ref" / "summary.json"));
+  j["engine"] = "dem";
+  j["solver"]["wall_time_s"] = 100.0;
+  j["bed"] = {{"source", "settled"}, {"settle", {{"wall_time_s", {20.0, 5.0}}}}};
+  j["install"] = {{"source", "settled"}, {"wall_time_s", 10.0}};
+  std::ofstream(dir / "ref" / "summary.json") << j.dump();
+  for (const char* d : {"coarse", "failed"}) {
+    fs::create_directories(dir / d);
+    fs::copy_file(dir / "ref" / "scene.toml", dir / d / "scene.toml");
+  }
+  auto c = j;
+  c["solver"]["wall_time_s"] = 30.0;
+  c.erase("bed"), c.erase("install");
+  c["work"]["W_tot"] = 1.1 * j["work"]["W_tot"].get<double>();
+  c["F_S_r_target"] = 0.8 * j["F_S_r_target"].get<double>();
+  std::ofstream(dir / "coarse" / "summary.json") << c.dump();
+  auto f = j;
+  f["status"] = "dem_failure";
+  f["stages"].erase(f["stages"].begin() + 2, f["stages"].end());
+  std::ofstream(dir / "failed" / "summary.json") << f.dump();
+
+  const fs::path out = dir / "out";
+  r = Burrow("bench --against-dem " + (dir / "coarse").string() + " " + (dir / "failed").string() + " " +
+             (dir / "ref").string() + " --reference " + (dir / "ref").string() +
+             " --variant data/calibrated/dem_cycle.toml --repeats 1 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream csv(out / "engines_work_precision.csv");
+  std::string line;
+  std::getline(csv, line);
+  const auto head = SplitCsvLine(line);
+  ASSERT_EQ(head.size(), 13u) << line;
+  EXPECT_EQ(head[4], "err F_S,r,target");
+  EXPECT_EQ(head[8], "err W_tot");
+  std::map<std::string, std::vector<std::string>> rows;
+  int rom_rows = 0;
+  while (std::getline(csv, line)) {
+    auto cells = SplitCsvLine(line);
+    ASSERT_EQ(cells.size(), 13u) << line;
+    rom_rows += cells[1] == "rom";
+    rows[cells[0]] = cells;
+  }
+  EXPECT_EQ(rom_rows, 6);  // defaults and one variant at three tolerances
+  const auto &ref = rows.at("ref"), &coarse = rows.at("coarse"), &failed = rows.at("failed");
+  EXPECT_DOUBLE_EQ(std::stod(ref[3]), 65.0);  // 100 s less 25 s of bed and 10 s of installation
+  EXPECT_DOUBLE_EQ(std::stod(ref[11]), 0.0);
+  EXPECT_DOUBLE_EQ(std::stod(coarse[3]), 30.0);
+  EXPECT_NEAR(std::stod(coarse[4]), 0.2, 1e-12);   // F_S,r,target x 0.8
+  EXPECT_NEAR(std::stod(coarse[8]), 0.1, 1e-12);   // W_tot x 1.1
+  EXPECT_NEAR(std::stod(coarse[11]), 0.2, 1e-12);  // the largest
+  EXPECT_EQ(failed[2], "dem_failure");
+  EXPECT_TRUE(failed[7].empty());  // no ER_T after TAE
+  EXPECT_EQ(failed[12], "0");
+  // the ROM on the reference's own scene: within the solver's tolerance of it, in milliseconds,
+  // so it is on the front and the coarse run (slower, 20 % off) is not; the reference is (error 0)
+  const auto& rom = rows.at("ROM defaults rtol 1e-05");
+  EXPECT_LT(std::stod(rom[11]), 1e-3);
+  EXPECT_EQ(rom[12], "1");
+  EXPECT_EQ(coarse[12], "0");
+  EXPECT_EQ(ref[12], "1");
+  EXPECT_TRUE(fs::exists(out / "engines_pareto.csv"));
+  EXPECT_TRUE(fs::exists(out / "engines_work_precision.md"));
+  // --variant without --reference
+  r = Burrow("bench --against-dem " + (dir / "ref").string() + " --variant data/calibrated/dem_cycle.toml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("--variant needs --reference"));
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  fs::remove_all(dir);
 }
