@@ -98,7 +98,9 @@ namespace {
 // < 0.09, a fifth of a node spacing), which costs ~10 instructions against ~50 for std::log
 long NodeInterval(double ER, double inv_log2_ratio) {
   if (ER < kFirstNode) return 0;
-  const uint64_t bits = std::bit_cast<uint64_t>(ER / kFirstNode);
+  // (a product, not a quotient: a division's latency was a third of the lookup; the estimate
+  // moves by an ulp, the walk finds the same interval)
+  const uint64_t bits = std::bit_cast<uint64_t>(ER * (1.0 / kFirstNode));
   const double log2_approx = double(int(bits >> 52) - 1023) + double(bits & ((uint64_t(1) << 52) - 1)) * 0x1p-52;
   return 1 + long(log2_approx * inv_log2_ratio);
 }

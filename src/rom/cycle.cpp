@@ -7,6 +7,7 @@
 #include <cstring>
 #include <iterator>
 #include <optional>
+#include <utility>
 
 #include "common/error.h"
 #include "common/soil_state.h"
@@ -50,7 +51,16 @@ struct Anchor {
   double F_app = 0.0;   // [N] applied force under force control
   double v_kin = 0.0;   // [m/s] prescribed radial velocity under kinematic control
   Hysteresis h;
+  // the curve's force at the displacement looked up last: a held wall (the shaft in TAE, SR and
+  // TAC) asks for the same one at every evaluation, ~a quarter of the lookups; NaN after the
+  // curve is (re)built
+  mutable double memo_u = NAN, memo_F = 0.0;
 };
+
+void SetCurve(Anchor& a, std::optional<AnchorCurve> curve) {
+  a.curve = std::move(curve);
+  a.memo_u = NAN;
+}
 
 struct Context {
   const Scene* scene = nullptr;
@@ -87,7 +97,10 @@ double TipRelaxation(const Context& c, double u_S) {
   return c.sc_done ? 1.0 - c.scene->rom.interaction : 1.0;
 }
 
-double LoadingForce(const Anchor& a, double u, double relax) { return relax * a.curve->Force(u / a.R0); }
+double LoadingForce(const Anchor& a, double u, double relax) {
+  if (!(u == a.memo_u)) a.memo_u = u, a.memo_F = a.curve->Force(u / a.R0);
+  return relax * a.memo_F;
+}
 
 // below the largest expansion the soil unloads elastically, never above the (relaxed) loading curve
 double SoilForce(const Anchor& a, double u, double relax) {
@@ -341,18 +354,22 @@ Method ChooseMethod(const Context& c, const double* y, bool allow_explicit) {
 }
 
 // The explicit method is Cash-Karp 5(4) (six stages, no FSAL) with a cubic Hermite interpolant
-// for its roots, at 0.5x the tolerances. Measured on the calibrated scene at 1/6, 1 and 15 g
-// (instructions per cycle, callgrind; the largest error of any stage quantity against a tight
-// solution, test Cycle.DefaultTolerancesMatchATightSolutionStageByStage):
-//   Dormand-Prince 5(4), Hermite degree 5, 0.2x (before)  -> 15 g 11.2 M
-//   Dormand-Prince, degree 3 (no extra right-hand sides to build the interpolant): 6.7/8.5/9.7 M
-//   ... and starting each restart from the last step:     6.5/8.1/9.6 M, error <= 1.6e-5
-//   Cash-Karp, 0.2x: 5.7/7.1/8.8 M, error <= 3.6e-5;  0.5x: 5.3/6.5/7.4 M, error <= 6.0e-5
-//   Cash-Karp, 1.0x: 5.2/6.0/7.6 M, error 2.5e-4 (SE's settle times);  Dormand-Prince 0.5x: 8.6 M
-//   at 15 g; Fehlberg 0.5x 8.6 M; Bogacki-Shampine 3(2), ARK4(3)6L, Sayfy-Aburub 4(3), Verner
-//   6(5) (16.9 M at 1 g) and ARK5(4)8L cost more.
-// The settle times of SE's increments (a velocity root) are the least accurate quantity at every
-// tolerance factor: they set the factor.
+// for its roots, at 0.5x the tolerances. Measured on the calibrated scene at 1/6, 1 and 15 g:
+// instructions per cycle (callgrind, whole benchmark less its fixed 6.4 M of start-up) and the
+// largest error of any stage quantity against a tight solution (test
+// Cycle.DefaultTolerancesMatchATightSolutionStageByStage), every row with the restarts from the
+// last step size:
+//   Dormand-Prince 5(4), Hermite degree 5, 0.2x (before)   8.1 / 9.6 / 11.2 M   5e-5
+//   Dormand-Prince, degree 3 (no extra right-hand sides     7.7 / 9.2 / 10.7 M   2e-5
+//     to build the interpolant), 0.2x;  0.5x               7.1 / 8.3 /  9.6 M   8e-5
+//   Fehlberg 4(5), degree 3, 0.5x                          7.1 / 8.3 /  9.7 M   3e-5
+//   Cash-Karp, degree 3, 0.2x                              6.9 / 8.2 /  9.9 M   4e-5
+//   Cash-Karp, degree 3, 0.5x (this)                       6.5 / 7.6 /  8.5 M   6e-5
+//   Cash-Karp, degree 5, 0.5x                              7.1 / 8.1 /  9.0 M   1.6e-4
+//   Cash-Karp, degree 3, 1.0x                              6.3 / 7.1 /  8.7 M   2.5e-4
+//   ARK4(3)6L, degree 3, 0.5x                              6.7 / 7.8 /  8.8 M   5.5e-4
+// (Bogacki-Shampine 3(2), Sayfy-Aburub 4(3), ARK5(4)8L and Verner 6(5) cost more.) The settle
+// times of SE's increments (a velocity root) are the least accurate quantity in every row.
 constexpr double kExplicitTolFactor = 0.5;
 constexpr int kExplicitInterpolantDegree = 3;
 // ERKStep's error norm is a root mean square over the vector's length. The factor above was
@@ -626,13 +643,13 @@ RunSummary RunCycles(const Scene& scene, const CycleOptions& options, const Cycl
       for (int i = 0; i < kStates; ++i) y[i] = 0.0;
       c.sc_done = false;
       c.shaft.h = c.tip.h = Hysteresis{};
-      c.tip.curve.reset();
+      SetCurve(c.tip, std::nullopt);
       PartDepths dep = DepthsOpen(c.g, c.z_cone0, c.z_shaft0);
       if (c.z_cone0 + c.advance_max >= scene.chamber.height) {
         fail("chamber_bottom", "the cone point would pass the chamber bottom in cycle " + std::to_string(cycle));
         break;
       }
-      c.shaft.curve.emplace(scene, AnchorKind::Shaft, dep.shaft_top, dep.shaft_bot, c.g.R_S, AnchorTableMax(cy.ER_S_max));
+      SetCurve(c.shaft, AnchorCurve(scene, AnchorKind::Shaft, dep.shaft_top, dep.shaft_bot, c.g.R_S, AnchorTableMax(cy.ER_S_max)));
       SetAnchorDynamics(c.shaft, scene, c.rho_b, c.g.mass_shaft);
       // l = l_r (p0 / 1 kPa)^n_l at the shaft's mid-depth (1 kPa: the study's shaft stress at ~1 g)
       double p0_shaft = SoilStateAt(scene.soil, scene.gravity, 0.5 * (dep.shaft_top + dep.shaft_bot)).p0;
@@ -814,7 +831,7 @@ RunSummary RunCycles(const Scene& scene, const CycleOptions& options, const Cycl
       integ.y()[kVS] = 0.0;
       if (!c.shaft.h.unloading) turn_to_unloading(c.shaft, integ.y()[kUS]);  // held: the force stays
       PartDepths now = DepthsOpen(c.g, c.z_cone0 + integ.y()[kDTip], c.z_shaft0);
-      c.tip.curve.emplace(scene, AnchorKind::Tip, now.tip_top, now.tip_bot, c.g.R_c, AnchorTableMax(cy.ER_T_max));
+      SetCurve(c.tip, AnchorCurve(scene, AnchorKind::Tip, now.tip_top, now.tip_bot, c.g.R_c, AnchorTableMax(cy.ER_T_max)));
       SetAnchorDynamics(c.tip, scene, c.rho_b, scene.probe.density * M_PI * c.g.R_c * c.g.R_c * c.g.h_T);
       F_T_target = (Q_S_ref + Q_T_end) / scene.soil.friction;
       if (cycle == 1) out.F_Tcyl_r_target = F_T_target;
