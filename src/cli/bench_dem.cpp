@@ -38,12 +38,14 @@ struct Quantity {
   const char* name;
   const char* unit;
   const char* stage;  // "" for a top-level or works key
-  const char* key;    // key in the stage, at the top level, or "work.W_*"
+  const char* key;    // key in the stage, at the top level, or "object.key" (work.W_*, ip.Q_T_end)
   bool text = false;  // an end criterion: compared as text
 };
 
 const std::vector<Quantity>& Quantities() {
   static const std::vector<Quantity> q = {
+      {"Q_T at the end of IP", "N", "", "ip.Q_T_end"},
+      {"Q_S,max in IP", "N", "", "ip.Q_S_max"},
       {"F_S,r,peak", "N", "", "F_S_r_peak"},
       {"F_S,r,target", "N", "", "F_S_r_target"},
       {"SE end", "-", "SE", "end", true},
@@ -78,9 +80,11 @@ json ValueOf(const json& summary, const Quantity& q) {
     if (key == "duration") return s->value("t_end", 0.0) - s->value("t_start", 0.0);
     return s->contains(key) ? (*s)[key] : json(nullptr);
   }
-  if (key.rfind("work.", 0) == 0) {
-    const std::string w = key.substr(5);
-    return summary.contains("work") && summary["work"].contains(w) ? summary["work"][w] : json(nullptr);
+  if (auto dot = key.find('.'); dot != std::string::npos) {  // "work.W_SE", "ip.Q_T_end": one object down
+    const std::string object = key.substr(0, dot), member = key.substr(dot + 1);
+    return summary.contains(object) && summary[object].is_object() && summary[object].contains(member)
+               ? summary[object][member]
+               : json(nullptr);
   }
   return summary.contains(key) ? summary[key] : json(nullptr);
 }
@@ -142,7 +146,10 @@ DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::ve
        << " s); ROM: status " << r.status << ", median " << FormatNumber("%.3g", rom_time * 1e3) << " ms of " << repeats
        << " runs; speed-up " << FormatNumber("%.3g", speedup) << "\n\n"
        << "| quantity | unit | DEM | ROM | ROM error |\n|---|---|---|---|---|\n";
+    // a probe wished in place had no initial penetration: its IP forces are not results
+    const bool wished = dem.contains("install") && dem["install"].value("method", "") == "wished_in_place";
     for (const auto& q : Quantities()) {
+      if (wished && std::string(q.key).rfind("ip.", 0) == 0) continue;
       const json d = ValueOf(dem, q), m = ValueOf(rom, q);
       json err = nullptr;
       if (!q.text && d.is_number() && m.is_number() && std::abs(d.get<double>()) > 0.0)
@@ -161,8 +168,11 @@ DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::ve
 }
 
 const std::vector<std::string>& WorkPrecisionQuantities() {
-  static const std::vector<std::string> q = {"F_S,r,target", "F_Tcyl,r,target", "v_S,r mean in SE", "ER_T after TAE",
-                                             "W_tot"};
+  // what every run that reached TAE has: a cycle of the compact scene can stop in TAE (C6) or SR
+  // (anchor_slip) for a packing, so W_tot and the later stages are not in the set
+  // (Q_T after TPO is F_Tcyl,r,target times mu for a probe wished in place: not listed twice)
+  static const std::vector<std::string> q = {"F_S,r,target", "ER_S after SE", "v_S,r mean in SE", "F_Tcyl,r,target",
+                                             "W_SE"};
   return q;
 }
 
@@ -197,12 +207,32 @@ void SetErrors(EnginePoint& p, const json& summary, const json& ref) {
     p.errors.push_back(e);
     if (std::isnan(e)) continue;
     if (name.rfind("F_", 0) == 0) p.error_forces = std::max(p.error_forces, e);
-    if (name == "W_tot") p.error_works = e;
+    if (name.rfind("W_", 0) == 0) p.error_works = std::max(p.error_works, e);
     p.error_max = std::max(p.error_max, e);
   }
 }
 
 std::string Percent(double e) { return std::isnan(e) ? "-" : FormatNumber("%.1f %%", 100.0 * e); }
+
+// the stages' end criteria in order, e.g. "C1 C4 C6 C7 anchor_slip"
+std::string Ends(const json& summary) {
+  std::string e;
+  if (summary.contains("stages"))
+    for (const auto& s : summary["stages"])
+      if (s.value("cycle", 1) == 1) e += (e.empty() ? "" : " ") + s.value("end", std::string("?"));
+  return e;
+}
+
+// a run whose numbers stand for its settings: it has every quantity of the set and did not stop on
+// a numerical failure (a physical end such as anchor_slip, or a bed just off its porosity target,
+// still counts)
+bool Usable(const EnginePoint& p) {
+  for (double e : p.errors)
+    if (std::isnan(e)) return false;
+  for (const char* bad : {"dem_failure", "solver_failure", "timeout", "interrupted", "invalid_input"})
+    if (p.status == bad) return false;
+  return true;
+}
 
 }  // namespace
 
@@ -210,17 +240,18 @@ WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std
                                          const std::vector<std::string>& variants, int repeats) {
   if (repeats < 1) throw InputError("--repeats = " + std::to_string(repeats) + ": must be >= 1");
   const json ref = ReadDemSummary(reference, "--reference");
-  if (ref.value("status", "") != "ok" || !StageOf(ref, "TAC"))
-    throw InputError("--reference " + reference + ": the reference run must complete its cycle (status " +
-                     ref.value("status", "?") + ")");
+  if (!StageOf(ref, "TPO") || !ref.contains("F_Tcyl_r_target"))
+    throw InputError("--reference " + reference + ": the reference run must have reached TAE (status " +
+                     ref.value("status", "?") + ", stages " + Ends(ref) + ")");
   WorkPrecision wp;
   for (const auto& dir : dem_dirs) {
     const json dem = ReadDemSummary(dir, "--against-dem");
     EnginePoint p;
     p.label = fs::path(dir).filename().string(), p.engine = "dem";
-    p.status = StageOf(dem, "TAC") ? "ok" : dem.value("status", "?");  // a bed off its porosity target still ran
+    p.status = dem.value("status", "?"), p.ends = Ends(dem);
     p.time_s = DemProbeTime(dem);
     SetErrors(p, dem, ref);
+    p.usable = Usable(p);
     wp.points.push_back(p);
   }
   // the ROM on the reference's scene: its defaults and each variant, at three tolerances
@@ -238,45 +269,50 @@ WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std
       p.label = "ROM " + (v.empty() ? std::string("defaults") : fs::path(v).stem().string()) + " rtol " +
                 FormatNumber("%.0e", rtol);
       p.engine = "rom", p.status = r.status;
-      SetErrors(p, ToJson(r), ref);
+      const json rj = ToJson(r);
+      p.ends = Ends(rj);
+      SetErrors(p, rj, ref);
+      p.usable = Usable(p);
       wp.points.push_back(p);
     }
   }
-  // the front: completed runs that no other completed run beats, i.e. is faster at an error at most
+  // the front: usable runs that no other usable run beats, i.e. is faster at an error at most
   // 1 % (relative) larger, or as fast and more accurate (errors within 1 % count as the same: the
   // ROM's tolerances move its error against the DEM by less than that)
   constexpr double kSameError = 0.01;
   for (auto& p : wp.points) {
-    if (p.status != "ok") continue;
+    if (!p.usable) continue;
     p.pareto = true;
     for (const auto& q : wp.points) {
-      if (&q == &p || q.status != "ok") continue;
+      if (&q == &p || !q.usable) continue;
       const bool faster_as_good = q.time_s < p.time_s && q.error_max <= p.error_max * (1.0 + kSameError);
       const bool as_fast_better = q.time_s <= p.time_s && q.error_max < p.error_max * (1.0 - kSameError);
       if (faster_as_good || as_fast_better) p.pareto = false;
     }
   }
   std::ostringstream csv, front, md;
-  csv << "label,engine,status,time_s";
+  csv << "label,engine,status,ends,time_s";
   for (const auto& name : WorkPrecisionQuantities()) csv << ",\"err " << name << "\"";
-  csv << ",err_forces,err_works,err_max,pareto\n";
+  csv << ",err_forces,err_works,err_max,usable,pareto\n";
   md << "Errors: |value - reference| / |reference| against the DEM run " << reference
      << "; time: DEM the probe's stages (bed and installation from the cache), ROM the median of " << repeats
-     << " runs.\n\n| run | engine | status | time [s] |";
+     << " runs. Usable: every quantity there and no numerical failure; the front is drawn from usable runs."
+     << "\n\n| run | engine | status | stage ends | time [s] |";
   for (const auto& name : WorkPrecisionQuantities()) md << " " << name << " |";
-  md << " largest | Pareto |\n|---|---|---|---|";
+  md << " largest | usable | Pareto |\n|---|---|---|---|---|";
   for (size_t i = 0; i < WorkPrecisionQuantities().size(); ++i) md << "---|";
-  md << "---|---|\n";
+  md << "---|---|---|\n";
   for (const auto& p : wp.points) {
-    csv << '"' << p.label << "\"," << p.engine << ',' << p.status << ',' << FormatValue(p.time_s);
-    md << "| " << p.label << " | " << p.engine << " | " << p.status << " | " << FormatNumber("%.3g", p.time_s) << " |";
+    csv << '"' << p.label << "\"," << p.engine << ',' << p.status << ",\"" << p.ends << "\"," << FormatValue(p.time_s);
+    md << "| " << p.label << " | " << p.engine << " | " << p.status << " | " << p.ends << " | "
+       << FormatNumber("%.3g", p.time_s) << " |";
     for (double e : p.errors) {
       csv << ',' << (std::isnan(e) ? "" : FormatValue(e));
       md << ' ' << Percent(e) << " |";
     }
     csv << ',' << FormatValue(p.error_forces) << ',' << FormatValue(p.error_works) << ',' << FormatValue(p.error_max)
-        << ',' << (p.pareto ? 1 : 0) << '\n';
-    md << ' ' << Percent(p.error_max) << " | " << (p.pareto ? "yes" : "") << " |\n";
+        << ',' << (p.usable ? 1 : 0) << ',' << (p.pareto ? 1 : 0) << '\n';
+    md << ' ' << Percent(p.error_max) << " | " << (p.usable ? "yes" : "no") << " | " << (p.pareto ? "yes" : "") << " |\n";
   }
   std::vector<const EnginePoint*> on_front;
   for (const auto& p : wp.points)

@@ -23,12 +23,14 @@ struct EnginePoint {
   std::string label;   ///< the DEM folder's name, or "ROM <params> rtol <r>"
   std::string engine;  ///< "dem" or "rom"
   std::string status;  ///< the run's status ("ok", or why it stopped)
+  std::string ends;    ///< the first cycle's stage end criteria in order ("C1 C4 C5 C7 C8 C10")
   double time_s = 0.0; ///< [s] DEM: the probe's stages (peak test, cycle) without bed and installation; ROM: median
   std::vector<double> errors;  ///< [-] |relative error| per WorkPrecisionQuantities() entry; NaN: not available
   double error_forces = 0.0;   ///< [-] the largest force error (F_S,r,target, F_Tcyl,r,target)
-  double error_works = 0.0;    ///< [-] |W_tot error|
+  double error_works = 0.0;    ///< [-] |W_SE error|
   double error_max = 0.0;      ///< [-] the largest of all
-  bool pareto = false;         ///< on the front: no other point is both faster and more accurate
+  bool usable = false;         ///< every quantity there and no numerical failure
+  bool pareto = false;         ///< on the front: no other usable point is faster and as accurate
 };
 
 struct WorkPrecision {
@@ -44,7 +46,8 @@ const std::vector<std::string>& WorkPrecisionQuantities();
 /// The work-precision study across engines (burrow bench --against-dem DIR... --reference REF):
 /// each DEM folder and the ROM (the reference's scene with its defaults, and with each `variants`
 /// parameter file) at rtol 1e-3, 1e-5 (the default) and 1e-7 against the DEM folder `reference`.
-/// A DEM run that stopped early is listed with its status and left off the front.
+/// The reference must have reached TAE; a run without every quantity of the set, or stopped by a
+/// numerical failure, is listed with its status and left off the front.
 WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std::vector<std::string>& dem_dirs,
                                          const std::vector<std::string>& variants, int repeats);
 

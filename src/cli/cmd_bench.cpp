@@ -57,7 +57,7 @@ void AddBenchCommand(CLI::App& app) {
       "With --against-dem DIR... --reference REF: the work-precision study across engines: each DEM DIR\n"
       "(e.g. the same scene at other resolutions) and the ROM on REF's scene (its defaults and each\n"
       "--variant parameter file, at rtol 1e-3, 1e-5, 1e-7) against the DEM run REF: run time and the\n"
-      "relative errors of F_S,r,target, F_Tcyl,r,target, v_S,r in SE, ER_T after TAE and W_tot, the\n"
+      "relative errors of F_S,r,target, ER_S and v_S,r in SE, F_Tcyl,r,target and W_SE, the\n"
       "Pareto front (--out DIR: engines_work_precision.md, .csv, engines_pareto.csv and a log-log figure).\n"
       "  burrow bench --against-dem data/dem/wp/* --reference data/dem/wp/ps0.64 \\\n"
       "    --variant data/calibrated/dem_cycle.toml --out bench/results/engines");
@@ -82,12 +82,13 @@ void AddBenchCommand(CLI::App& app) {
         WriteFileAtomic(a->out + "/engines_work_precision.csv", wp.csv);
         WriteFileAtomic(a->out + "/engines_pareto.csv", wp.pareto_csv);
         WriteFileAtomic(a->out + "/engines_work_precision.md", "# Work-precision across engines\n\n" + wp.markdown);
-        // columns: 1 label, 2 engine, 3 status, 4 time_s, 5.. the quantities' errors, then
-        // err_forces, err_works, err_max, pareto
-        const int c_max = 5 + int(WorkPrecisionQuantities().size()) + 2;
-        const std::string y = "(strcol(3) eq \"ok\" && $" + std::to_string(c_max) + " > 0 ? $" + std::to_string(c_max) + " : 1/0)";
+        // columns: 1 label, 2 engine, 3 status, 4 ends, 5 time_s, 6.. the quantities' errors, then
+        // err_forces, err_works, err_max, usable, pareto
+        const int c_max = 6 + int(WorkPrecisionQuantities().size()) + 2, c_usable = c_max + 1;
+        const std::string y = "($" + std::to_string(c_usable) + " == 1 && $" + std::to_string(c_max) + " > 0 ? $" +
+                              std::to_string(c_max) + " : 1/0)";
         auto only = [&](const char* engine) {
-          return "4:(strcol(2) eq \"" + std::string(engine) + "\" ? " + y + " : 1/0)";
+          return "5:(strcol(2) eq \"" + std::string(engine) + "\" ? " + y + " : 1/0)";
         };
         std::string why;
         if (!Plot(a->out, {"engines_work_precision", "Run time against error, DEM and ROM (reference: " + a->reference + ")",

@@ -407,12 +407,12 @@ TEST(Cli, BenchWorkPrecisionAcrossEngines) {
   auto c = j;
   c["solver"]["wall_time_s"] = 30.0;
   c.erase("bed"), c.erase("install");
-  c["work"]["W_tot"] = 1.1 * j["work"]["W_tot"].get<double>();
+  c["work"]["W_SE"] = 1.1 * j["work"]["W_SE"].get<double>();
   c["F_S_r_target"] = 0.8 * j["F_S_r_target"].get<double>();
   std::ofstream(dir / "coarse" / "summary.json") << c.dump();
   auto f = j;
   f["status"] = "dem_failure";
-  f["stages"].erase(f["stages"].begin() + 2, f["stages"].end());
+  f["stages"].erase(f["stages"].begin() + 2, f["stages"].end());  // SE and TPO: all five quantities
   std::ofstream(dir / "failed" / "summary.json") << f.dump();
 
   const fs::path out = dir / "out";
@@ -424,35 +424,42 @@ TEST(Cli, BenchWorkPrecisionAcrossEngines) {
   std::string line;
   std::getline(csv, line);
   const auto head = SplitCsvLine(line);
-  ASSERT_EQ(head.size(), 13u) << line;
-  EXPECT_EQ(head[4], "err F_S,r,target");
-  EXPECT_EQ(head[8], "err W_tot");
+  ASSERT_EQ(head.size(), 15u) << line;
+  EXPECT_EQ(head[5], "err F_S,r,target");
+  EXPECT_EQ(head[9], "err W_SE");
   std::map<std::string, std::vector<std::string>> rows;
   int rom_rows = 0;
   while (std::getline(csv, line)) {
     auto cells = SplitCsvLine(line);
-    ASSERT_EQ(cells.size(), 13u) << line;
+    ASSERT_EQ(cells.size(), 15u) << line;
     rom_rows += cells[1] == "rom";
     rows[cells[0]] = cells;
   }
   EXPECT_EQ(rom_rows, 6);  // defaults and one variant at three tolerances
   const auto &ref = rows.at("ref"), &coarse = rows.at("coarse"), &failed = rows.at("failed");
-  EXPECT_DOUBLE_EQ(std::stod(ref[3]), 65.0);  // 100 s less 25 s of bed and 10 s of installation
-  EXPECT_DOUBLE_EQ(std::stod(ref[11]), 0.0);
-  EXPECT_DOUBLE_EQ(std::stod(coarse[3]), 30.0);
-  EXPECT_NEAR(std::stod(coarse[4]), 0.2, 1e-12);   // F_S,r,target x 0.8
-  EXPECT_NEAR(std::stod(coarse[8]), 0.1, 1e-12);   // W_tot x 1.1
-  EXPECT_NEAR(std::stod(coarse[11]), 0.2, 1e-12);  // the largest
+  EXPECT_DOUBLE_EQ(std::stod(ref[4]), 65.0);  // 100 s less 25 s of bed and 10 s of installation
+  EXPECT_EQ(ref[3], "C1 C4 C5 C7 C8 C10");
+  EXPECT_DOUBLE_EQ(std::stod(ref[12]), 0.0);
+  EXPECT_DOUBLE_EQ(std::stod(coarse[4]), 30.0);
+  EXPECT_NEAR(std::stod(coarse[5]), 0.2, 1e-12);   // F_S,r,target x 0.8
+  EXPECT_NEAR(std::stod(coarse[9]), 0.1, 1e-12);   // W_SE x 1.1
+  EXPECT_NEAR(std::stod(coarse[10]), 0.2, 1e-12);  // forces
+  EXPECT_NEAR(std::stod(coarse[11]), 0.1, 1e-12);  // works
+  EXPECT_NEAR(std::stod(coarse[12]), 0.2, 1e-12);  // the largest
+  EXPECT_EQ(coarse[13], "1");
+  // stopped by a numerical failure after TPO: its numbers are listed, it is not usable
   EXPECT_EQ(failed[2], "dem_failure");
-  EXPECT_TRUE(failed[7].empty());  // no ER_T after TAE
-  EXPECT_EQ(failed[12], "0");
+  EXPECT_EQ(failed[3], "C1 C4");
+  EXPECT_DOUBLE_EQ(std::stod(failed[12]), 0.0);
+  EXPECT_EQ(failed[13], "0");
+  EXPECT_EQ(failed[14], "0");
   // the ROM on the reference's own scene: within the solver's tolerance of it, in milliseconds,
   // so it is on the front and the coarse run (slower, 20 % off) is not; the reference is (error 0)
   const auto& rom = rows.at("ROM defaults rtol 1e-05");
-  EXPECT_LT(std::stod(rom[11]), 1e-3);
-  EXPECT_EQ(rom[12], "1");
-  EXPECT_EQ(coarse[12], "0");
-  EXPECT_EQ(ref[12], "1");
+  EXPECT_LT(std::stod(rom[12]), 1e-3);
+  EXPECT_EQ(rom[14], "1");
+  EXPECT_EQ(coarse[14], "0");
+  EXPECT_EQ(ref[14], "1");
   EXPECT_TRUE(fs::exists(out / "engines_pareto.csv"));
   EXPECT_TRUE(fs::exists(out / "engines_work_precision.md"));
   // --variant without --reference
