@@ -98,14 +98,29 @@ std::string Cell(const json& v) {
 // a DEM result folder's summary.json (checked: it exists, is a DEM summary, and the folder has its
 // resolved scene.toml); `option` names the command-line option in messages
 json ReadDemSummary(const std::string& dir, const std::string& option) {
-  const std::string summary_path = dir + "/summary.json", scene_path = dir + "/scene.toml";
+  // burrow dem writes the summary of the stages that ran as bed_report.json, and as summary.json
+  // too when the cycle ran (--stage ip, se: bed_report.json only)
+  std::string summary_path = dir + "/summary.json";
+  const std::string scene_path = dir + "/scene.toml";
+  if (!fs::exists(summary_path) && fs::exists(dir + "/bed_report.json")) summary_path = dir + "/bed_report.json";
   if (!fs::exists(summary_path))
-    throw InputError(option + " " + dir + ": no summary.json (a folder written by burrow dem --stage cycle)");
+    throw InputError(option + " " + dir + ": no summary.json or bed_report.json (a folder written by burrow dem)");
   if (!fs::exists(scene_path)) throw InputError(option + " " + dir + ": no scene.toml (the resolved scene)");
   const json dem = SummaryJsonFromText(ReadTextFile(summary_path, "DEM summary"), summary_path);
   if (dem.value("engine", "") != "dem")
     throw InputError(option + " " + summary_path + ": engine = " + dem.value("engine", "(none)") + ", expected dem");
   return dem;
+}
+
+// [s] the DEM's time for the answer given a settled bed: the whole run less the bed's and the
+// installation's settling when the run did them (a later run takes both from the cache)
+double DemProbeTime(const json& dem) {
+  double t = dem.contains("solver") ? dem["solver"].value("wall_time_s", 0.0) : 0.0;
+  if (dem.contains("bed") && dem["bed"].value("source", "") == "settled" && dem["bed"].contains("settle"))
+    for (const auto& w : dem["bed"]["settle"].value("wall_time_s", json::array())) t -= w.get<double>();
+  if (dem.contains("install") && dem["install"].value("source", "") == "settled")
+    t -= dem["install"].value("wall_time_s", 0.0);
+  return std::max(t, 0.0);
 }
 
 // [s] the median wall time of `repeats` ROM runs of the scene; *last: the last run's summary
@@ -129,20 +144,18 @@ DemComparison CompareWithDem(const std::vector<std::string>& dirs, const std::ve
   std::ostringstream csv, md;
   csv << "run,N,quantity,unit,dem,rom,rel_error,rom_time_s,dem_time_s,speedup\n";
   for (const auto& dir : dirs) {
-    const std::string summary_path = dir + "/summary.json", scene_path = dir + "/scene.toml";
+    const std::string scene_path = dir + "/scene.toml";
     const json dem = ReadDemSummary(dir, "--against-dem");
     LoadedScene l = LoadSceneWithParams(scene_path, params, sets);
     RunSummary r;
     const double rom_time = MedianRomTime(l.scene, rom::CycleOptions{}, repeats, &r);
     const json rom = ToJson(r);
-    // the DEM's time for this answer: the whole burrow dem run (install, peak test, cycle; the settled
-    // bed from the cache is not counted) from its summary
-    const double dem_time = dem.contains("solver") ? dem["solver"].value("wall_time_s", 0.0) : 0.0;
+    const double dem_time = DemProbeTime(dem);
     const double speedup = rom_time > 0.0 ? dem_time / rom_time : 0.0;
     const std::string run = fs::path(dir).filename().string();
     const double N = l.scene.gravity.N;
     md << "\n### " << run << " (N = " << FormatValue(N) << ")\n\n"
-       << "DEM: " << summary_path << " (status " << dem.value("status", "?") << ", " << FormatNumber("%.0f", dem_time)
+       << "DEM: " << dir << " (status " << dem.value("status", "?") << ", " << FormatNumber("%.0f", dem_time)
        << " s); ROM: status " << r.status << ", median " << FormatNumber("%.3g", rom_time * 1e3) << " ms of " << repeats
        << " runs; speed-up " << FormatNumber("%.3g", speedup) << "\n\n"
        << "| quantity | unit | DEM | ROM | ROM error |\n|---|---|---|---|---|\n";
@@ -182,17 +195,6 @@ const Quantity& QuantityNamed(const std::string& name) {
   for (const auto& q : Quantities())
     if (name == q.name) return q;
   throw std::logic_error("no comparison quantity " + name);
-}
-
-// [s] the DEM's time for the answer given a settled bed: the whole run less the bed's and the
-// installation's settling when the run did them (a later run takes both from the cache)
-double DemProbeTime(const json& dem) {
-  double t = dem.contains("solver") ? dem["solver"].value("wall_time_s", 0.0) : 0.0;
-  if (dem.contains("bed") && dem["bed"].value("source", "") == "settled" && dem["bed"].contains("settle"))
-    for (const auto& w : dem["bed"]["settle"].value("wall_time_s", json::array())) t -= w.get<double>();
-  if (dem.contains("install") && dem["install"].value("source", "") == "settled")
-    t -= dem["install"].value("wall_time_s", 0.0);
-  return std::max(t, 0.0);
 }
 
 // the point's errors against the reference summary
