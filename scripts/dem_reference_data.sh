@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Regenerates the DEM reference data of data/dem/ (issue 8): the compact burrowing cycle
+# Regenerates the DEM reference data of data/dem/ (issues 8, 9): the compact burrowing cycle
 # (scenes/dem_cycle.toml) at 1/6, 1 and 15 g, each with its summary, time series, peak test, bed
-# report, resolved scene and a provenance file (command, version, commit, wall time, machine).
+# report, resolved scene and a provenance file (command, version, commit, wall time, machine);
+# the work-precision set wp/* and the initial penetration alone ip/* (bench/dem_skip.toml).
 #   bash scripts/dem_reference_data.sh            # all three (about 1-2 h on 2 quiet cores)
 #   bash scripts/dem_reference_data.sh N1         # one of N1_6, N1, N15 (or N1_G0.4: 1 g, 15 g's stiffness)
 #   bash scripts/dem_reference_data.sh wp/ps1.0   # one run of the work-precision set (wp/*, ~5-60 min each)
+#   bash scripts/dem_reference_data.sh ip/N1      # the initial penetration side by side (ip/*, bench/dem_skip.toml)
 # Needs a built tool (scripts/main.sh builds it); BURROW=path/to/burrow and THREADS=n override.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,14 +31,27 @@ declare -A SETS=(
   [wp/ps1.2]="--set gravity.N=1 --set dem.particle_scale=1.2"
   [wp/dt0.1]="--set gravity.N=1 --set dem.time_step_safety=0.1"
   [wp/dt0.4]="--set gravity.N=1 --set dem.time_step_safety=0.4"
+  [wp/dt0.3]="--set gravity.N=1 --set dem.time_step_safety=0.3"
   [wp/freeze24]="--set gravity.N=1 --set dem.freeze_distance=0.024"
   [wp/seed2]="--set gravity.N=1 --set dem.seed=2"
+  [wp/seed3]="--set gravity.N=1 --set dem.seed=3"
+  [wp/seed4]="--set gravity.N=1 --set dem.seed=4"
+  # the initial penetration alone (issue 9, side by side with the ROM's IP forces): the skip
+  # benchmark's scene (a 12 mm cone pushed 25 mm at 0.4 m/s, ~3,200 grains), 1/6, 1 and 15 g
+  [ip/N1_6]="--stage ip --set gravity.N=1/6"
+  [ip/N1]="--stage ip --set gravity.N=1"
+  [ip/N15]="--stage ip --set gravity.N=15 --set dem.stiffness_scale=0.012"
 )
+# the scene of a run: the IP set runs bench/dem_skip.toml, the others the compact cycle
+scene_of() { case $1 in ip/*) echo bench/dem_skip.toml ;; *) echo scenes/dem_cycle.toml ;; esac; }
+stage_of() { case $1 in ip/*) echo "" ;; *) echo "--stage cycle" ;; esac; }
 
 run() {
   local tag=$1 out=data/dem/$1 tmp=data/dem/$(dirname "$1")/.$(basename "$1").partial
   rm -rf "$tmp" && mkdir -p "$tmp"
-  local cmd="$BURROW dem scenes/dem_cycle.toml --stage cycle --threads $THREADS ${SETS[$tag]} --out $tmp --no-plots"
+  local scene
+  scene=$(scene_of "$tag")
+  local cmd="$BURROW dem $scene $(stage_of "$tag") --threads $THREADS ${SETS[$tag]} --out $tmp --no-plots"
   echo "dem_reference_data: $tag: $cmd" >&2
   local t0 rc=0 commit
   commit=$(git rev-parse HEAD 2>/dev/null || echo unknown)
@@ -47,14 +62,13 @@ run() {
   wall=$(( ($(date +%s%N) - t0) / 1000000 ))e-3
   rm -rf "$tmp/vtk"
   python3 - "$tmp" "$cmd" "$wall" "$rc" "$("$BURROW" --version 2>/dev/null || echo unknown)" \
-    "$commit" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
-import json, sys, datetime
-d, cmd, wall, rc, ver, commit, nproc, load = sys.argv[1:]
-json.dump({"scene": "scenes/dem_cycle.toml", "command": cmd, "exit_code": int(rc), "wall_time_s": float(wall),
+    "$commit" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" "$scene" <<'PY'
+import json, os, sys, datetime
+d, cmd, wall, rc, ver, commit, nproc, load, scene = sys.argv[1:]
+json.dump({"scene": scene, "command": cmd, "exit_code": int(rc), "wall_time_s": float(wall),
            "burrow_version": ver, "git_commit": commit, "date_utc": datetime.datetime.utcnow().isoformat() + "Z",
            "machine": {"cores": int(nproc), "load_average_at_end": load},
-           "files": ["summary.json", "timeseries.csv", "peak_test.csv", "bed_report.json", "stress_profile.csv",
-                     "scene.toml", "stdout.txt", "stderr.txt"]},
+           "files": sorted(os.listdir(d)) + ["provenance.json"]},
           open(d + "/provenance.json", "w"), indent=2)
 PY
   rm -rf "$out" && mv "$tmp" "$out"   # a finished run replaces the old one whole
