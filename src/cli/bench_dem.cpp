@@ -40,6 +40,9 @@ struct Quantity {
   const char* stage;  // "" for a top-level or works key
   const char* key;    // key in the stage, at the top level, or "object.key" (work.W_*, ip.Q_T_end)
   bool text = false;  // an end criterion: compared as text
+  // a top-level value that means something only once this stage ran (a DEM run of --stage se, or
+  // one that stopped early, reports zero works and targets for the stages it did not reach)
+  const char* needs = "";
 };
 
 const std::vector<Quantity>& Quantities() {
@@ -55,18 +58,18 @@ const std::vector<Quantity>& Quantities() {
       {"TPO end", "-", "TPO", "end", true},
       {"tip advance in TPO", "m", "TPO", "tip_advance"},
       {"Q_T at the end of TPO", "N", "TPO", "Q_T_end"},
-      {"F_Tcyl,r,target", "N", "", "F_Tcyl_r_target"},
+      {"F_Tcyl,r,target", "N", "", "F_Tcyl_r_target", false, "TPO"},
       {"TAE end", "-", "TAE", "end", true},
       {"ER_T after TAE", "-", "TAE", "ER_T_end"},
       {"F_S,r after TAE", "N", "TAE", "F_S_r_end"},
       {"SR end", "-", "SR", "end", true},
       {"W_SE", "J", "", "work.W_SE"},
-      {"W_TP", "J", "", "work.W_TP"},
-      {"W_TAE", "J", "", "work.W_TAE"},
-      {"W_SC", "J", "", "work.W_SC"},
-      {"W_SR", "J", "", "work.W_SR"},
-      {"W_TAC", "J", "", "work.W_TAC"},
-      {"W_tot", "J", "", "work.W_tot"},
+      {"W_TP", "J", "", "work.W_TP", false, "TPO"},
+      {"W_TAE", "J", "", "work.W_TAE", false, "TAE"},
+      {"W_SC", "J", "", "work.W_SC", false, "SC"},
+      {"W_SR", "J", "", "work.W_SR", false, "SR"},
+      {"W_TAC", "J", "", "work.W_TAC", false, "TAC"},
+      {"W_tot", "J", "", "work.W_tot", false, "TAC"},
   };
   return q;
 }
@@ -74,6 +77,7 @@ const std::vector<Quantity>& Quantities() {
 // the quantity's value in a summary: a number, a text, or null when the summary does not have it
 json ValueOf(const json& summary, const Quantity& q) {
   const std::string key = q.key;
+  if (*q.needs && !StageOf(summary, q.needs)) return nullptr;
   if (*q.stage) {
     const json* s = StageOf(summary, q.stage);
     if (!s) return nullptr;

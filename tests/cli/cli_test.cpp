@@ -379,6 +379,18 @@ TEST(Cli, BenchAgainstDemComparesTheSameKeys) {
     EXPECT_GT(std::stod(f[9]), 1.0) << line;  // 100 s against milliseconds
   }
   EXPECT_GE(numbers, 12);
+  // a run that stopped after SE (burrow dem --stage se): no targets or works of later stages
+  const fs::path se = dir / "se";
+  fs::create_directories(se);
+  fs::copy_file(fake / "scene.toml", se / "scene.toml");
+  j["stages"].erase(j["stages"].begin() + 1, j["stages"].end());
+  std::ofstream(se / "summary.json") << j.dump();
+  r = Burrow("bench --against-dem " + se.string() + " --repeats 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| F_S,r,target | N |"));
+  EXPECT_THAT(r.out, HasSubstr("| W_tot | J | - |"));
+  EXPECT_THAT(r.out, HasSubstr("| F_Tcyl,r,target | N | - |"));
+  EXPECT_THAT(r.out, HasSubstr("| W_TAE | J | - |"));
   r = Burrow("bench --against-dem " + dir.string() + "/missing");
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("no summary.json"));
