@@ -2,11 +2,14 @@
 # Regenerates the DEM reference data of data/dem/ (issues 8, 9): the compact burrowing cycle
 # (scenes/dem_cycle.toml) at 1/6, 1 and 15 g, each with its summary, time series, peak test, bed
 # report, resolved scene and a provenance file (command, version, commit, wall time, machine);
-# the work-precision set wp/* and the initial penetration alone ip/* (bench/dem_skip.toml).
+# the work-precision set wp/*, the initial penetration alone ip/* (bench/dem_skip.toml) and the
+# shaft expansion alone se/*.
 #   bash scripts/dem_reference_data.sh            # all three (about 1-2 h on 2 quiet cores)
 #   bash scripts/dem_reference_data.sh N1         # one of N1_6, N1, N15 (or N1_G0.4: 1 g, 15 g's stiffness)
 #   bash scripts/dem_reference_data.sh wp/ps1.0   # one run of the work-precision set (wp/*, ~5-60 min each)
 #   bash scripts/dem_reference_data.sh ip/N1      # the initial penetration side by side (ip/*, bench/dem_skip.toml)
+#   bash scripts/dem_reference_data.sh se/N1      # the shaft expansion alone (se/*, the compact cycle's scene)
+#   bash scripts/dem_reference_data.sh seeds/N15_s2  # another packing at 1/6 or 15 g (seeds/*)
 # Needs a built tool (scripts/main.sh builds it); BURROW=path/to/burrow and THREADS=n override.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,10 +44,20 @@ declare -A SETS=(
   [ip/N1_6]="--stage ip --set gravity.N=1/6"
   [ip/N1]="--stage ip --set gravity.N=1"
   [ip/N15]="--stage ip --set gravity.N=15 --set dem.stiffness_scale=0.012"
+  # the shaft expansion alone (issue 9): the compact cycle's scene and set-up per gravity, to the
+  # end of SE (the peak test, then SE's force increments)
+  [se/N1_6]="--stage se --set gravity.N=1/6 --set dem.probe_stiffness_scale=0.02"
+  [se/N1]="--stage se --set gravity.N=1"
+  [se/N15]="--stage se --set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.4"
+  # more packings of the compact cycle at 1/6 and 15 g (1 g: wp/seed2-4), for the ensemble means
+  [seeds/N1_6_s2]="--set gravity.N=1/6 --set dem.probe_stiffness_scale=0.02 --set dem.seed=2"
+  [seeds/N1_6_s3]="--set gravity.N=1/6 --set dem.probe_stiffness_scale=0.02 --set dem.seed=3"
+  [seeds/N15_s2]="--set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.4 --set dem.seed=2"
+  [seeds/N15_s3]="--set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.4 --set dem.seed=3"
 )
 # the scene of a run: the IP set runs bench/dem_skip.toml, the others the compact cycle
 scene_of() { case $1 in ip/*) echo bench/dem_skip.toml ;; *) echo scenes/dem_cycle.toml ;; esac; }
-stage_of() { case $1 in ip/*) echo "" ;; *) echo "--stage cycle" ;; esac; }
+stage_of() { case $1 in ip/* | se/*) echo "" ;; *) echo "--stage cycle" ;; esac; }
 
 run() {
   local tag=$1 out=data/dem/$1 tmp=data/dem/$(dirname "$1")/.$(basename "$1").partial
