@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cli/plot.h"
 #include "common/cycle.h"
 #include "common/error.h"
 #include "common/output.h"
@@ -328,6 +329,29 @@ WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std
   for (const auto* p : on_front) front << '"' << p->label << "\"," << FormatValue(p->time_s) << ',' << FormatValue(p->error_max) << '\n';
   wp.csv = csv.str(), wp.pareto_csv = front.str(), wp.markdown = md.str();
   return wp;
+}
+
+void WriteWorkPrecision(const std::string& dir, const WorkPrecision& wp, const std::string& reference) {
+  EnsureDirectory(dir);
+  WriteFileAtomic(dir + "/engines_work_precision.csv", wp.csv);
+  WriteFileAtomic(dir + "/engines_pareto.csv", wp.pareto_csv);
+  WriteFileAtomic(dir + "/engines_work_precision.md", "# Work-precision across engines\n\n" + wp.markdown);
+  // columns: 1 label, 2 engine, 3 status, 4 ends, 5 time_s, 6.. the quantities' errors, then
+  // err_forces, err_works, err_max, usable, pareto
+  const int c_max = 6 + int(WorkPrecisionQuantities().size()) + 2, c_usable = c_max + 1;
+  const std::string y = "($" + std::to_string(c_usable) + " == 1 && $" + std::to_string(c_max) + " > 0 ? $" +
+                        std::to_string(c_max) + " : 1/0)";
+  auto only = [&](const char* engine) { return "5:(strcol(2) eq \"" + std::string(engine) + "\" ? " + y + " : 1/0)"; };
+  std::string why;
+  if (!Plot(dir, {"engines_work_precision", "Run time against error, DEM and ROM (reference: " + reference + ")",
+                  "run time [s]", "largest relative error of the quantity set",
+                  {{"DEM", "engines_work_precision.csv", only("dem"), "points pt 7 ps 1.5"},
+                   {"ROM", "engines_work_precision.csv", only("rom"), "points pt 5 ps 1.5"},
+                   {"Pareto front", "engines_pareto.csv", "2:3", "linespoints pt 6 ps 2.5 dt 2"},
+                   {"", "engines_work_precision.csv", only("dem") + ":1", "labels offset char 1,0.6 left font ',9'"}},
+                  true, true, "set key right top"},
+            &why))
+    std::fprintf(stderr, "burrow: warning: figure skipped: %s\n", why.c_str());
 }
 
 }  // namespace burrow::cli

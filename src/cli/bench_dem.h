@@ -51,4 +51,8 @@ const std::vector<std::string>& WorkPrecisionQuantities();
 WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std::vector<std::string>& dem_dirs,
                                          const std::vector<std::string>& variants, int repeats);
 
+/// Writes DIR/engines_work_precision.md, .csv, engines_pareto.csv and the log-log figure
+/// engines_work_precision.png / .svg (a warning, not a failure, without gnuplot).
+void WriteWorkPrecision(const std::string& dir, const WorkPrecision& wp, const std::string& reference);
+
 }  // namespace burrow::cli

@@ -77,30 +77,7 @@ void AddBenchCommand(CLI::App& app) {
         throw InputError("--reference: --params and --set do not apply (the ROM runs the reference's scene; use --variant)");
       WorkPrecision wp = WorkPrecisionAcrossEngines(a->reference, a->against_dem, a->variants, a->repeats);
       std::printf("Work-precision across engines\n%s", wp.markdown.c_str());
-      if (!a->out.empty()) {
-        EnsureDirectory(a->out);
-        WriteFileAtomic(a->out + "/engines_work_precision.csv", wp.csv);
-        WriteFileAtomic(a->out + "/engines_pareto.csv", wp.pareto_csv);
-        WriteFileAtomic(a->out + "/engines_work_precision.md", "# Work-precision across engines\n\n" + wp.markdown);
-        // columns: 1 label, 2 engine, 3 status, 4 ends, 5 time_s, 6.. the quantities' errors, then
-        // err_forces, err_works, err_max, usable, pareto
-        const int c_max = 6 + int(WorkPrecisionQuantities().size()) + 2, c_usable = c_max + 1;
-        const std::string y = "($" + std::to_string(c_usable) + " == 1 && $" + std::to_string(c_max) + " > 0 ? $" +
-                              std::to_string(c_max) + " : 1/0)";
-        auto only = [&](const char* engine) {
-          return "5:(strcol(2) eq \"" + std::string(engine) + "\" ? " + y + " : 1/0)";
-        };
-        std::string why;
-        if (!Plot(a->out, {"engines_work_precision", "Run time against error, DEM and ROM (reference: " + a->reference + ")",
-                           "run time [s]", "largest relative error of the quantity set",
-                           {{"DEM", "engines_work_precision.csv", only("dem"), "points pt 7 ps 1.5"},
-                            {"ROM", "engines_work_precision.csv", only("rom"), "points pt 5 ps 1.5"},
-                            {"Pareto front", "engines_pareto.csv", "2:3", "linespoints pt 6 ps 2.5 dt 2"},
-                            {"", "engines_work_precision.csv", only("dem") + ":1", "labels offset char 1,0.6 left font ',9'"}},
-                           true, true, "set key right top"},
-                  &why))
-          std::fprintf(stderr, "burrow: warning: figure skipped: %s\n", why.c_str());
-      }
+      if (!a->out.empty()) WriteWorkPrecision(a->out, wp, a->reference);
       return;
     }
     if (!a->against_dem.empty()) {
