@@ -54,7 +54,7 @@ nlohmann::json ResidualsJson(const std::vector<calibration::Residual>& rs) {
 
 void AddCalibrateCommand(CLI::App& app) {
   struct Args {
-    std::string calib, out = "out/calibrate";
+    std::string calib, out = "out/calibrate", dataset;
     bool no_plots = false, leave_one_out = false;
     long global = -1, local = -1;
   };
@@ -68,6 +68,7 @@ void AddCalibrateCommand(CLI::App& app) {
       "  burrow run scenes/paper.toml --params out/calibrate/parameters.toml");
   cmd->add_option("CALIB", args->calib, "calibration file (TOML)")->required();
   cmd->add_option("--out", args->out, "output folder (default out/calibrate)");
+  cmd->add_option("--dataset", args->dataset, "fit this dataset instead of the file's (e.g. more runs of the same reference)");
   cmd->add_option("--global-evaluations", args->global, "override the global stage's budget");
   cmd->add_option("--local-evaluations", args->local, "override the local stage's budget");
   cmd->add_flag("--no-plots", args->no_plots, "do not render figures");
@@ -75,6 +76,7 @@ void AddCalibrateCommand(CLI::App& app) {
                 "leave-one-gravity-out validation: fit all gravities but one, predict it, for each");
   cmd->callback([args]() {
     calibration::CalibrationSpec spec = calibration::LoadCalibrationSpec(args->calib);
+    if (!args->dataset.empty()) spec.dataset = args->dataset;
     if (args->global >= 0) spec.optimizer.global_evaluations = args->global;
     if (args->local >= 0) spec.optimizer.local_evaluations = args->local;
     LoadedScene base = LoadSceneWithParams(spec.scene, spec.params_files);
@@ -145,7 +147,8 @@ void AddCalibrateCommand(CLI::App& app) {
     std::string params = calibration::ParametersToml(spec, r);
     std::ostringstream rep;
     rep << "# Calibration report\n\n"
-        << "Command: `burrow calibrate " << args->calib << " --out " << args->out << "`\n\n"
+        << "Command: `burrow calibrate " << args->calib << (args->dataset.empty() ? "" : " --dataset " + args->dataset)
+        << " --out " << args->out << "`\n\n"
         << "Scene `" << spec.scene << "`, dataset `" << (spec.dataset.empty() ? DefaultDatasetPath() : spec.dataset)
         << "`, optimiser " << spec.optimizer.global << " (" << spec.optimizer.global_evaluations << ") + "
         << spec.optimizer.local << " (" << spec.optimizer.local_evaluations << "), seed " << spec.optimizer.seed

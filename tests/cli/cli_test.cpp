@@ -180,6 +180,13 @@ TEST(Cli, CalibrateRejectsBadFilesBeforeWork) {
   Result t = Burrow("calibrate " + (dir / "typo.toml").string());
   EXPECT_EQ(t.status, 2);
   EXPECT_THAT(t.err, HasSubstr("unknown key gravitys"));
+  // --dataset replaces the file's dataset: a missing one is named, nothing is written
+  Result d = Burrow("calibrate calibration/dem.toml --dataset " + (dir / "none.json").string() + " --out " +
+                    (dir / "out_d").string());
+  EXPECT_EQ(d.status, 2);
+  EXPECT_THAT(d.err, HasSubstr("none.json"));
+  EXPECT_EQ(Lines(d.err), 1) << d.err;
+  EXPECT_FALSE(fs::exists(dir / "out_d"));
   fs::remove_all(dir);
 }
 
