@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "cli/plot.h"
 #include "common/cycle.h"
@@ -241,6 +242,33 @@ bool Usable(const EnginePoint& p) {
   return true;
 }
 
+// one point of the study: a run's summary against the reference's
+EnginePoint MakePoint(std::string label, const char* engine, double time_s, const json& summary, const json& ref) {
+  EnginePoint p;
+  p.label = std::move(label), p.engine = engine, p.time_s = time_s;
+  p.status = summary.value("status", "?"), p.ends = Ends(summary);
+  SetErrors(p, summary, ref);
+  p.usable = Usable(p);
+  return p;
+}
+
+// the front: usable points that no other usable point beats, i.e. is faster at an error at most
+// 1 % (relative) larger, or as fast and more accurate (errors within 1 % count as the same: the
+// ROM's tolerances move its error against the DEM by less than that)
+void MarkParetoFront(std::vector<EnginePoint>& points) {
+  constexpr double kSameError = 0.01;
+  for (auto& p : points) {
+    if (!p.usable) continue;
+    p.pareto = true;
+    for (const auto& q : points) {
+      if (&q == &p || !q.usable) continue;
+      const bool faster_as_good = q.time_s < p.time_s && q.error_max <= p.error_max * (1.0 + kSameError);
+      const bool as_fast_better = q.time_s <= p.time_s && q.error_max < p.error_max * (1.0 - kSameError);
+      if (faster_as_good || as_fast_better) p.pareto = false;
+    }
+  }
+}
+
 }  // namespace
 
 WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std::vector<std::string>& dem_dirs,
@@ -253,13 +281,7 @@ WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std
   WorkPrecision wp;
   for (const auto& dir : dem_dirs) {
     const json dem = ReadDemSummary(dir, "--against-dem");
-    EnginePoint p;
-    p.label = fs::path(dir).filename().string(), p.engine = "dem";
-    p.status = dem.value("status", "?"), p.ends = Ends(dem);
-    p.time_s = DemProbeTime(dem);
-    SetErrors(p, dem, ref);
-    p.usable = Usable(p);
-    wp.points.push_back(p);
+    wp.points.push_back(MakePoint(fs::path(dir).filename().string(), "dem", DemProbeTime(dem), dem, ref));
   }
   // the ROM on the reference's scene: its defaults and each variant, at three tolerances
   std::vector<std::string> sets = {""};
@@ -271,32 +293,13 @@ WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std
       rom::CycleOptions o;
       o.rtol = rtol;
       RunSummary r;
-      EnginePoint p;
-      p.time_s = MedianRomTime(l.scene, o, repeats, &r);
-      p.label = "ROM " + (v.empty() ? std::string("defaults") : fs::path(v).stem().string()) + " rtol " +
-                FormatNumber("%.0e", rtol);
-      p.engine = "rom", p.status = r.status;
-      const json rj = ToJson(r);
-      p.ends = Ends(rj);
-      SetErrors(p, rj, ref);
-      p.usable = Usable(p);
-      wp.points.push_back(p);
+      const double t = MedianRomTime(l.scene, o, repeats, &r);
+      const std::string label = "ROM " + (v.empty() ? std::string("defaults") : fs::path(v).stem().string()) +
+                                " rtol " + FormatNumber("%.0e", rtol);
+      wp.points.push_back(MakePoint(label, "rom", t, ToJson(r), ref));
     }
   }
-  // the front: usable runs that no other usable run beats, i.e. is faster at an error at most
-  // 1 % (relative) larger, or as fast and more accurate (errors within 1 % count as the same: the
-  // ROM's tolerances move its error against the DEM by less than that)
-  constexpr double kSameError = 0.01;
-  for (auto& p : wp.points) {
-    if (!p.usable) continue;
-    p.pareto = true;
-    for (const auto& q : wp.points) {
-      if (&q == &p || !q.usable) continue;
-      const bool faster_as_good = q.time_s < p.time_s && q.error_max <= p.error_max * (1.0 + kSameError);
-      const bool as_fast_better = q.time_s <= p.time_s && q.error_max < p.error_max * (1.0 - kSameError);
-      if (faster_as_good || as_fast_better) p.pareto = false;
-    }
-  }
+  MarkParetoFront(wp.points);
   std::ostringstream csv, front, md;
   csv << "label,engine,status,ends,time_s";
   for (const auto& name : WorkPrecisionQuantities()) csv << ",\"err " << name << "\"";
