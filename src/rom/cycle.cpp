@@ -7,7 +7,6 @@
 #include <cstring>
 #include <iterator>
 #include <optional>
-#include <utility>
 
 #include "common/error.h"
 #include "common/soil_state.h"
@@ -51,16 +50,7 @@ struct Anchor {
   double F_app = 0.0;   // [N] applied force under force control
   double v_kin = 0.0;   // [m/s] prescribed radial velocity under kinematic control
   Hysteresis h;
-  // the curve's force at the displacement looked up last: a held wall (the shaft in TAE, SR and
-  // TAC) asks for the same one at every evaluation, ~a quarter of the lookups; NaN after the
-  // curve is (re)built
-  mutable double memo_u = NAN, memo_F = 0.0;
 };
-
-void SetCurve(Anchor& a, std::optional<AnchorCurve> curve) {
-  a.curve = std::move(curve);
-  a.memo_u = NAN;
-}
 
 struct Context {
   const Scene* scene = nullptr;
@@ -97,10 +87,7 @@ double TipRelaxation(const Context& c, double u_S) {
   return c.sc_done ? 1.0 - c.scene->rom.interaction : 1.0;
 }
 
-double LoadingForce(const Anchor& a, double u, double relax) {
-  if (!(u == a.memo_u)) a.memo_u = u, a.memo_F = a.curve->Force(u / a.R0);
-  return relax * a.memo_F;
-}
+double LoadingForce(const Anchor& a, double u, double relax) { return relax * a.curve->Force(u / a.R0); }
 
 // below the largest expansion the soil unloads elastically, never above the (relaxed) loading curve
 double SoilForce(const Anchor& a, double u, double relax) {
@@ -364,7 +351,7 @@ Method ChooseMethod(const Context& c, const double* y, bool allow_explicit) {
 //     to build the interpolant), 0.2x;  0.5x               7.1 / 8.3 /  9.6 M   8e-5
 //   Fehlberg 4(5), degree 3, 0.5x                          7.1 / 8.3 /  9.7 M   3e-5
 //   Cash-Karp, degree 3, 0.2x                              6.9 / 8.2 /  9.9 M   4e-5
-//   Cash-Karp, degree 3, 0.5x (this)                       6.5 / 7.6 /  8.5 M   6e-5
+//   Cash-Karp, degree 3, 0.5x (this)                       6.5 / 7.6 /  8.6 M   6e-5
 //   Cash-Karp, degree 5, 0.5x                              7.1 / 8.1 /  9.0 M   1.6e-4
 //   Cash-Karp, degree 3, 1.0x                              6.3 / 7.1 /  8.7 M   2.5e-4
 //   ARK4(3)6L, degree 3, 0.5x                              6.7 / 7.8 /  8.8 M   5.5e-4
@@ -643,13 +630,13 @@ RunSummary RunCycles(const Scene& scene, const CycleOptions& options, const Cycl
       for (int i = 0; i < kStates; ++i) y[i] = 0.0;
       c.sc_done = false;
       c.shaft.h = c.tip.h = Hysteresis{};
-      SetCurve(c.tip, std::nullopt);
+      c.tip.curve.reset();
       PartDepths dep = DepthsOpen(c.g, c.z_cone0, c.z_shaft0);
       if (c.z_cone0 + c.advance_max >= scene.chamber.height) {
         fail("chamber_bottom", "the cone point would pass the chamber bottom in cycle " + std::to_string(cycle));
         break;
       }
-      SetCurve(c.shaft, AnchorCurve(scene, AnchorKind::Shaft, dep.shaft_top, dep.shaft_bot, c.g.R_S, AnchorTableMax(cy.ER_S_max)));
+      c.shaft.curve.emplace(scene, AnchorKind::Shaft, dep.shaft_top, dep.shaft_bot, c.g.R_S, AnchorTableMax(cy.ER_S_max));
       SetAnchorDynamics(c.shaft, scene, c.rho_b, c.g.mass_shaft);
       // l = l_r (p0 / 1 kPa)^n_l at the shaft's mid-depth (1 kPa: the study's shaft stress at ~1 g)
       double p0_shaft = SoilStateAt(scene.soil, scene.gravity, 0.5 * (dep.shaft_top + dep.shaft_bot)).p0;
@@ -831,7 +818,7 @@ RunSummary RunCycles(const Scene& scene, const CycleOptions& options, const Cycl
       integ.y()[kVS] = 0.0;
       if (!c.shaft.h.unloading) turn_to_unloading(c.shaft, integ.y()[kUS]);  // held: the force stays
       PartDepths now = DepthsOpen(c.g, c.z_cone0 + integ.y()[kDTip], c.z_shaft0);
-      SetCurve(c.tip, AnchorCurve(scene, AnchorKind::Tip, now.tip_top, now.tip_bot, c.g.R_c, AnchorTableMax(cy.ER_T_max)));
+      c.tip.curve.emplace(scene, AnchorKind::Tip, now.tip_top, now.tip_bot, c.g.R_c, AnchorTableMax(cy.ER_T_max));
       SetAnchorDynamics(c.tip, scene, c.rho_b, scene.probe.density * M_PI * c.g.R_c * c.g.R_c * c.g.h_T);
       F_T_target = (Q_S_ref + Q_T_end) / scene.soil.friction;
       if (cycle == 1) out.F_Tcyl_r_target = F_T_target;
