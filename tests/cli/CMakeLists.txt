@@ -10,3 +10,5 @@ add_dependencies(liggghts_test burrow)
 burrow_add_test(liggghts_round_trip_test SOURCES liggghts_round_trip_test.cpp LIBS nlohmann_json::nlohmann_json
                 LABELS asan_slow)
 add_dependencies(liggghts_round_trip_test burrow)
+burrow_add_test(golden_test SOURCES golden_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(golden_test burrow)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "burrow_process.h"
+#include "golden.h"
 
 namespace {
 
@@ -163,6 +164,7 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
                   " --set cycle.advance_max=0.3 --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  burrow_test::ExpectGolden(j, "dem_tiny_cycle.json");
   EXPECT_EQ(j["engine"], "dem");
   EXPECT_EQ(j["install"]["method"], "wished_in_place");
   EXPECT_GT(j["install"]["removed_grains"].get<int>(), 0);
