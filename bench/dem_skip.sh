@@ -106,12 +106,12 @@ for rep in range(repeats):
     res["ip_perturbed"].append(run("ip_perturbed", "ip", [f"ip.velocity={ip_velocity * 1.001}"]))
     for d in dists:
         res[f"ip_freeze_{d}"].append(run(f"ip_freeze_{d}", "ip", freeze_sets(d)))
-    res["inst_ip"].append(run("inst_ip", "cycle", short_cycle + ["dem.probe_install=ip"]))
+    res["inst_ip"].append(run("inst_ip", "cycle", short_cycle + ["ip.install=ip"]))
     c = fresh_cache("wip")
-    res["inst_wip"].append(run("inst_wip", "cycle", short_cycle + ["dem.probe_install=wished_in_place"], c))
+    res["inst_wip"].append(run("inst_wip", "cycle", short_cycle + ["ip.install=wished_in_place"], c))
     # (c) the same wished-in-place cycle with and without the time series (a second install cache
     # hit, when the installed state is cached, makes both runs the cycle alone)
-    longer = ["dem.peak_expansion=0.005", "dem.max_stage_time=0.02", "dem.probe_install=wished_in_place"]
+    longer = ["dem.peak_expansion=0.005", "dem.max_stage_time=0.02", "ip.install=wished_in_place"]
     res["rec100"].append(run("rec100", "cycle", longer + ["dem.record_every=100"], c))
     res["rec0"].append(run("rec0", "cycle", longer + ["dem.record_every=0"], c))
 load1 = open("/proc/loadavg").read().split()[:3]
@@ -132,7 +132,7 @@ F0_ip = med(installed_radial_force(r[3]) for r in res["inst_ip"])
 F0_wip = med(installed_radial_force(r[3]) for r in res["inst_wip"])
 Fp_ip = med(r[0]["peak_test"]["F_S_r_peak"] for r in res["inst_ip"])
 Fp_wip = med(r[0]["peak_test"]["F_S_r_peak"] for r in res["inst_wip"])
-L.append("(a) probe installation: IP (pushed to ip.depth) against wished in place (dem.probe_install)")
+L.append("(a) probe installation: IP (pushed to ip.depth) against wished in place (ip.install)")
 L.append(f"  install wall time       IP {ip_wall:.1f} s ({med(r[0]['ip']['steps'] for r in res['inst_ip'])} steps), "
          f"wished in place {wip_wall:.1f} s ({med(r[0]['install']['settle_steps'] for r in res['inst_wip'])} "
          f"settling steps, {med(r[0]['install']['removed_grains'] for r in res['inst_wip'])} grains removed): "

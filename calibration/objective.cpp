@@ -58,12 +58,12 @@ void Objective::RunAll(const std::vector<double>& u) {
   for (size_t gi = 0; gi < gravities_.size(); ++gi) {
     if (!invalid.empty()) {
       runs_[gi] = RunSummary{};
-      runs_[gi].status = "invalid_scene";
+      runs_[gi].status = RunStatus::InvalidScene;
       runs_[gi].message = invalid;
     } else {
       runs_[gi] = rom::RunCycles(scenes_[gi]);
     }
-    failed += runs_[gi].status != "ok";
+    failed += runs_[gi].status != RunStatus::Ok;
   }
   failed_runs_ += failed;
 }
@@ -77,7 +77,7 @@ std::vector<Residual> Objective::Residuals(const std::vector<double>& u) {
     Residual res;
     res.id = o.obs->id, res.quantity = o.obs->quantity, res.N = N, res.published = o.obs->PublishedText();
     res.model = std::numeric_limits<double>::quiet_NaN();
-    bool failed = run.status != "ok";
+    bool failed = run.status != RunStatus::Ok;
     if (o.obs->kind == Observation::Kind::Category) {
       auto cat = ModelCategory(run, o.obs->quantity);
       if (cat) {
@@ -102,10 +102,10 @@ std::vector<Residual> Objective::Residuals(const std::vector<double>& u) {
       }
     }
     if (failed && res.model_text.empty()) {
-      res.model_text = "failed: " + run.status;
+      res.model_text = std::string("failed: ") + RunStatusName(run.status);
       res.r = kFailedResidual / o.sigma;
       res.rel_error = std::numeric_limits<double>::infinity();
-    } else if (run.status != "ok") {
+    } else if (run.status != RunStatus::Ok) {
       res.r = std::copysign(std::max(std::abs(res.r), kFailedResidual / o.sigma), res.r == 0 ? 1.0 : res.r);
     }
     out.push_back(res);

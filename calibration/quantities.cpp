@@ -54,7 +54,7 @@ std::optional<std::string> ModelCategory(const RunSummary& r, const std::string&
   if (q != "se_end" && q != "tpo_end" && q != "tae_end") return std::nullopt;
   const StageRecord* st = FirstStage(r, s);
   if (!st) return std::nullopt;
-  return st->end;
+  return std::string(StageEndName(st->end));
 }
 
 double CategoryMargin(const RunSummary& r, const Scene& scene, const std::string& q, const std::string& expected) {

@@ -43,7 +43,7 @@ Eval Evaluate(const Scene& s, double depth_to_go) {
     return e;
   }
   RunSummary r = rom::RunCycles(s);
-  if (r.status != "ok" || r.advance_per_cycle <= 0) return e;
+  if (r.status != RunStatus::Ok || r.advance_per_cycle <= 0) return e;
   e.ok = true;
   e.advance = r.advance_per_cycle;
   e.W = r.work.total();
@@ -173,8 +173,8 @@ SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
   res.verification = rom::RunCycles(v);
   res.cycles = res.verification.cycles_completed;
   res.energy = res.verification.work.total();
-  res.feasible = res.verification.status == "ok";
-  if (!res.feasible) res.message = "the design stops before the depth: " + res.verification.status + " " + res.verification.message;
+  res.feasible = res.verification.status == RunStatus::Ok;
+  if (!res.feasible) res.message = std::string("the design stops before the depth: ") + RunStatusName(res.verification.status) + " " + res.verification.message;
   else if (L.energy_budget > 0 && res.energy > L.energy_budget * 1.001) {
     res.feasible = false;
     res.message = "no design meets the limits: energy_budget binds in the verification run (" +

@@ -25,7 +25,7 @@ DemCycleMachine::DemCycleMachine(const DemCycleSetup& setup, double surface, dou
   slot_shaft_ = probe_.Slot(ProbePartKind::Shaft);
   slot_tip_ = probe_.Slot(ProbePartKind::Tip);
   slot_cone_ = probe_.Slot(ProbePartKind::Cone);
-  F_S_target_ = cy.target_fraction * setup_.F_S_r_peak;
+  F_S_target_ = ShaftAnchorTarget(cy, setup_.F_S_r_peak);
   probe_.RecordEvery(0);
   // SE begins at the first load evaluation: its increments start from the measured F_S,r
 }
@@ -47,58 +47,41 @@ AnchorServo DemCycleMachine::Servo(bool shaft, double F_app) const {
   return s;
 }
 
-void DemCycleMachine::StartIncrements(bool shaft) {
-  const int n = setup_.cycle.increments;
-  const double F0 = shaft ? f_.F_S : f_.F_T;
-  F_inc_ = ((shaft ? F_S_target_ : F_T_target_) - F0) / n;
-  if (shaft) probe_.SetShaftServo(Servo(true, F0 + F_inc_));
-  else probe_.SetTipServo(Servo(false, F0 + F_inc_));
+// SE (shaft) or TAE (tip) in the shared increments from the measured (filtered) force to the target;
+// false when the soil already presses with the target force (the stage ends at once)
+bool DemCycleMachine::StartIncrements(bool shaft) {
+  inc_ = ForceIncrements{shaft ? f_.F_S : f_.F_T, shaft ? F_S_target_ : F_T_target_, setup_.cycle.increments};
+  if (inc_.AlreadyReached()) return false;
   increment_ = 1;
-  v_peak_ = 0.0;
-  steps_in_increment_ = 0;
+  if (shaft) probe_.SetShaftServo(Servo(true, inc_.Applied(1)));
+  else probe_.SetTipServo(Servo(false, inc_.Applied(1)));
+  settling_.Reset();
+  return true;
 }
 
-// the next force increment of SE (shaft) or TAE (tip), or the stage's end (C1, C5) after the last;
-// the applied force steps by one increment from the start value, not from the measurement
+// the next force increment of SE (shaft) or TAE (tip), or the stage's end (C1, C5) after the last
 void DemCycleMachine::NextIncrement(bool shaft) {
-  const int n = setup_.cycle.increments;
-  if (increment_ >= n) {
-    Close(shaft ? "C1" : "C5");
+  if (increment_ >= inc_.count) {
+    Close(shaft ? StageEnd::C1 : StageEnd::C5);
     return;
   }
   ++increment_;
-  const double F_app = (shaft ? F_S_target_ : F_T_target_) - (n - increment_) * F_inc_;
-  if (shaft) probe_.SetShaftServo(Servo(true, F_app));
-  else probe_.SetTipServo(Servo(false, F_app));
-  v_peak_ = 0.0, steps_in_increment_ = 0;
-}
-
-// an increment has settled when the wall's velocity, having risen, falls below settle_velocity
-bool DemCycleMachine::IncrementSettled(double v) {
-  ++steps_in_increment_;
-  v_peak_ = std::max(v_peak_, v);
-  const double v_settle = setup_.cycle.settle_velocity;
-  if (steps_in_increment_ < 3) return false;
-  return v < v_settle && v < v_peak_ && (v_peak_ >= v_settle || v < 0.5 * v_peak_);
+  if (shaft) probe_.SetShaftServo(Servo(true, inc_.Applied(increment_)));
+  else probe_.SetTipServo(Servo(false, inc_.Applied(increment_)));
+  settling_.Reset();
 }
 
 void DemCycleMachine::Begin(Stage s) {
   stage_ = s;
   t_stage_ = t_;
-  u_S_start_ = probe_.pose().u_S;
-  u_T_start_ = probe_.pose().u_T;
-  work_at_stage_start_ = works_.total();
+  stage_start_ = StageSnapshot{t_ - t0_, probe_.pose().u_S, probe_.pose().u_T, works_.total()};
   const CycleSpec& cy = setup_.cycle;
   ProbeRates r;
   AnchorServo off;
   switch (s) {
     case Stage::SE:
       probe_.SetRates(r);
-      if (F_S_target_ <= f_.F_S) {
-        Close("C1");
-        return;
-      }
-      StartIncrements(true);
+      if (!StartIncrements(true)) Close(StageEnd::C1);
       break;
     case Stage::TPO: {
       probe_.SetShaftServo(Servo(true, F_S_target_));
@@ -110,19 +93,15 @@ void DemCycleMachine::Begin(Stage s) {
     case Stage::TAE:
       probe_.SetShaftServo(off);  // held: rate 0
       probe_.SetRates(r);
-      F_T_target_ = (setup_.Q_S_max_ip + records_.back().Q_T_end) / setup_.soil_friction;
-      if (F_T_target_ <= f_.F_T) {
-        Close("C5");
-        return;
-      }
-      StartIncrements(false);
+      F_T_target_ = TipAnchorTarget(setup_.Q_S_max_ip, records_.back().Q_T_end, setup_.soil_friction);
+      if (!StartIncrements(false)) Close(StageEnd::C5);
       break;
     case Stage::SC: {
-      tip_held_at_limit_ = probe_.pose().u_T / setup_.dims.cone_radius >= cy.ER_T_max * (1.0 - 1e-9);
+      tip_held_at_limit_ = AtExpansionLimit(probe_.pose().u_T / setup_.dims.cone_radius, cy.ER_T_max);
       probe_.SetTipServo(tip_held_at_limit_ ? AnchorServo{} : Servo(false, F_T_target_));
       r.v_S = -cy.contraction_velocity;
       probe_.SetRates(r);
-      if (probe_.pose().u_S <= 0.0) Close("C7");
+      if (probe_.pose().u_S <= 0.0) Close(StageEnd::C7);
       break;
     }
     case Stage::SR:
@@ -133,41 +112,31 @@ void DemCycleMachine::Begin(Stage s) {
       probe_.SetTipServo(off);
       r.v_T = -cy.contraction_velocity;
       probe_.SetRates(r);
-      if (probe_.pose().u_T <= 0.0) Close("C10");
+      if (probe_.pose().u_T <= 0.0) Close(StageEnd::C10);
       break;
   }
 }
 
-void DemCycleMachine::Close(const std::string& end) {
+void DemCycleMachine::Close(StageEnd end) {
   const ProbePose& p = probe_.pose();
-  StageRecord r;
-  r.stage = stage_, r.cycle = 1, r.end = end;
-  r.t_start = t_stage_ - t0_, r.t_end = t_ - t0_;
-  r.ER_S_end = p.u_S / setup_.dims.shaft_radius, r.ER_T_end = p.u_T / setup_.dims.cone_radius;
-  r.tip_advance = tip_advance(), r.shaft_advance = shaft_advance();
-  r.F_S_r_end = f_.F_S, r.F_Tcyl_r_end = f_.F_T;
-  r.Q_T_end = stage_ == Stage::TPO ? f_.Q_T : 0.0;
-  const double dt = t_ - t_stage_;
-  r.v_S_r_mean = dt > 0 ? std::abs(p.u_S - u_S_start_) / dt : 0.0;
-  r.v_T_r_mean = dt > 0 ? std::abs(p.u_T - u_T_start_) / dt : 0.0;
-  r.work = works_.total() - work_at_stage_start_;
-  records_.push_back(r);
-  const bool failure = end.rfind("C", 0) != 0;
-  if (failure || stage_ == Stage::TAC || stage_ == setup_.last_stage) {
+  const StageSnapshot now{t_ - t0_, p.u_S, p.u_T, works_.total()};
+  records_.push_back(MakeStageRecord(stage_, 1, end, stage_start_, now, StageLoads{f_.F_S, f_.F_T, f_.Q_T}, tip_advance(),
+                                     shaft_advance(), setup_.dims.shaft_radius, setup_.dims.cone_radius));
+  if (!IsCriterion(end) || stage_ == Stage::TAC || stage_ == setup_.last_stage) {
     finished_ = true;
     probe_.SetShaftServo(AnchorServo{});
     probe_.SetTipServo(AnchorServo{});
     probe_.SetRates(Still());
     return;
   }
-  if (stage_ == Stage::TPO && tip_advance() < 1e-3 * 2.0 * setup_.dims.cone_radius) {
-    Fail("no_advance", "the shaft anchor could not push the tip (C3 at the start of TPO)");
+  if (stage_ == Stage::TPO && NoAdvance(tip_advance(), 2.0 * setup_.dims.cone_radius)) {
+    Fail(RunStatus::NoAdvance, "the shaft anchor could not push the tip (C3 at the start of TPO)");
     return;
   }
   Begin(Stage(int(stage_) + 1));
 }
 
-void DemCycleMachine::Fail(const std::string& status, const std::string& message) {
+void DemCycleMachine::Fail(RunStatus status, const std::string& message) {
   status_ = status;
   message_ = message + " (" + StageName(stage_) + " of the DEM cycle at t = " + FormatValue(t_ - t0_) + " s)";
   finished_ = true;
@@ -203,19 +172,13 @@ bool DemCycleMachine::Loads(double t, double dt, const std::vector<PartLoad>& lo
   const ProbePose& p = probe_.pose();
   const CycleSpec& cy = setup_.cycle;
   const double v_S = probe_.v_S(), v_T = probe_.v_T();
-  const double P_S = std::abs(F_S * v_S) * dt, P_T = std::abs(F_T * v_T) * dt;
-  switch (stage_) {
-    case Stage::SE: works_.W_SE += P_S; break;
-    case Stage::TPO:
-      works_.W_SE += P_S;
-      works_.W_TP += std::abs(Q_T * cy.tip_velocity) * dt;
-      works_.W_TO += std::abs(F_x * OscillationVelocity(t - t_stage_)) * dt;
-      break;
-    case Stage::TAE: works_.W_TAE += P_T; break;
-    case Stage::SC: works_.W_SC += P_S, works_.W_TAE += P_T; break;
-    case Stage::SR: works_.W_SR += std::abs(Q_S * cy.retraction_velocity) * dt, works_.W_TAE += P_T; break;
-    case Stage::TAC: works_.W_TAC += P_T; break;
-  }
+  MotionPowers power;
+  power.shaft_radial = std::abs(F_S * v_S);
+  power.tip_radial = std::abs(F_T * v_T);
+  power.push = std::abs(Q_T * cy.tip_velocity);
+  power.lateral = std::abs(F_x * OscillationVelocity(t - t_stage_));
+  power.retraction = std::abs(Q_S * cy.retraction_velocity);
+  AddWorks(works_, WorkRates(stage_, power), dt);
   if (setup_.record_every > 0 && (steps_ - 1) % setup_.record_every == 0) {
     DemCycleSample s;
     s.t = t - t0_, s.stage = stage_;
@@ -231,44 +194,45 @@ bool DemCycleMachine::Loads(double t, double dt, const std::vector<PartLoad>& lo
   const double ER_S = p.u_S / setup_.dims.shaft_radius, ER_T = p.u_T / setup_.dims.cone_radius;
   switch (stage_) {
     case Stage::SE:
-      if (ER_S > cy.ER_S_max) Close("C2");
-      else if (IncrementSettled(v_S)) NextIncrement(true);
+      if (ER_S > cy.ER_S_max) Close(StageEnd::C2);
+      else if (settling_.Sample(v_S, cy.settle_velocity)) NextIncrement(true);
       break;
     case Stage::TPO: {
       ProbeRates r;
       r.v_cone = -cy.tip_velocity;
       r.v_x = OscillationVelocity(t - t_stage_);
       probe_.SetRates(r);
-      if (ER_S > cy.ER_S_max) Close("C2");
-      else if (tip_advance() >= cy.advance_max * 2.0 * setup_.dims.cone_radius) Close("C4");
-      else if (setup_.probe_friction * f_.F_S < f_.Q_T) Close("C3");
+      if (ER_S > cy.ER_S_max) Close(StageEnd::C2);
+      else if (tip_advance() >= AdvanceLimit(cy, 2.0 * setup_.dims.cone_radius)) Close(StageEnd::C4);
+      else if (ShaftPushMargin(setup_.probe_friction, f_.F_S, f_.Q_T) < 0.0) Close(StageEnd::C3);
       break;
     }
     case Stage::TAE:
-      if (ER_T > cy.ER_T_max) Close("C6");
-      else if (IncrementSettled(v_T)) NextIncrement(false);
+      if (ER_T > cy.ER_T_max) Close(StageEnd::C6);
+      else if (settling_.Sample(v_T, cy.settle_velocity)) NextIncrement(false);
       break;
     case Stage::SC:
     case Stage::SR:
       // the tip anchor holding its target stops at its device limit (C6)
-      if (!tip_held_at_limit_ && ER_T >= cy.ER_T_max) {
+      if (!tip_held_at_limit_ && AtExpansionLimit(ER_T, cy.ER_T_max)) {
         tip_held_at_limit_ = true;
         probe_.SetTipServo(AnchorServo{});
       }
-      if (stage_ == Stage::SC && p.u_S <= kTiny) Close("C7");
-      else if (stage_ == Stage::SR && shaft_advance() >= tip_advance()) Close("C8");
-      else if (stage_ == Stage::SR && setup_.soil_friction * f_.F_T < f_.Q_S) {
-        Close("anchor_slip");
-        status_ = "anchor_slip";
+      // (kTiny: the kinematic contraction steps by v dt, round-off leaves a hair above 0)
+      if (stage_ == Stage::SC && p.u_S <= kTiny) Close(StageEnd::C7);
+      else if (stage_ == Stage::SR && shaft_advance() >= tip_advance()) Close(StageEnd::C8);
+      else if (stage_ == Stage::SR && TipHoldMargin(setup_.soil_friction, f_.F_T, f_.Q_S) < 0.0) {
+        Close(StageEnd::AnchorSlip);
+        status_ = RunStatus::AnchorSlip;
         message_ = "the tip anchor's capacity fell below the shaft resistance (C9) in SR at t = " + FormatValue(t - t0_) + " s";
       }
       break;
     case Stage::TAC:
-      if (p.u_T <= kTiny) Close("C10");
+      if (p.u_T <= kTiny) Close(StageEnd::C10);
       break;
   }
   if (!finished_ && t - t_stage_ > setup_.max_stage_time)
-    Fail("timeout", std::string(StageName(stage_)) + " did not end within " + FormatValue(setup_.max_stage_time) + " s");
+    Fail(RunStatus::Timeout, std::string(StageName(stage_)) + " did not end within " + FormatValue(setup_.max_stage_time) + " s");
   return !finished_;
 }
 

@@ -1,4 +1,4 @@
-// The burrowing cycle in the DEM (issue 8): the stage machine of the study's six stages (Wang et
+// The burrowing cycle in the DEM: the stage machine of the study's six stages (Wang et
 // al. 2024, sec. 3; src/common/cycle.h) on the loads the grains put on the probe's parts, as a
 // ProbeDriver of the step loop. It runs the same cycle definition as the ROM (the scene's cycle.*
 // keys) and produces the same stage table and works (RunSummary).
@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "common/cycle.h"
+#include "common/cycle_rules.h"
 #include "common/scene.h"
 #include "dem_reference/probe_run.h"
 
@@ -76,8 +77,8 @@ class DemCycleMachine : public ProbeDriver {
   bool Loads(double t, double dt, const std::vector<PartLoad>& loads) override;
 
   bool finished() const { return finished_; }
-  /// "ok", or why the cycle stopped ("anchor_slip", "no_advance", "timeout", ...)
-  const std::string& status() const { return status_; }
+  /// Ok, or why the cycle stopped (AnchorSlip, NoAdvance, Timeout)
+  RunStatus status() const { return status_; }
   const std::string& message() const { return message_; }
   Stage stage() const { return stage_; }
   int increment() const { return increment_; }
@@ -96,12 +97,11 @@ class DemCycleMachine : public ProbeDriver {
     double F_S = 0, F_T = 0, Q_T = 0, Q_S = 0, F_x = 0;
   };
   void Begin(Stage s);
-  void Close(const std::string& end);
-  void Fail(const std::string& status, const std::string& message);
+  void Close(StageEnd end);
+  void Fail(RunStatus status, const std::string& message);
   AnchorServo Servo(bool shaft, double F_app) const;  ///< force control of the shaft or tip anchor
-  void StartIncrements(bool shaft);
+  bool StartIncrements(bool shaft);
   void NextIncrement(bool shaft);
-  bool IncrementSettled(double v);
   double OscillationVelocity(double t_in_stage) const;
 
   DemCycleSetup setup_;
@@ -114,18 +114,19 @@ class DemCycleMachine : public ProbeDriver {
   int slot_shaft_ = -1, slot_tip_ = -1, slot_cone_ = -1;
   // increments
   int increment_ = 0;
-  double F_inc_ = 0.0, F_S_target_ = 0.0, F_T_target_ = 0.0;
-  double v_peak_ = 0.0;
-  long steps_in_increment_ = 0;
+  ForceIncrements inc_;
+  IncrementSettling settling_;
+  double F_S_target_ = 0.0, F_T_target_ = 0.0;
   bool tip_held_at_limit_ = false;
   // stage bookkeeping
   Works works_;
-  double work_at_stage_start_ = 0.0, u_S_start_ = 0.0, u_T_start_ = 0.0;
+  StageSnapshot stage_start_;
   std::vector<StageRecord> records_;
   std::vector<DemCycleSample> samples_;
   long steps_ = 0;
   bool finished_ = false;
-  std::string status_ = "ok", message_;
+  RunStatus status_ = RunStatus::Ok;
+  std::string message_;
 };
 
 /// The constant-velocity shaft expansion that gives F_S,r,peak (sec. 3, Step I; Fig. 7's dashed

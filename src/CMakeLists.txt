@@ -1,6 +1,7 @@
 # burrow::common: shared code (scene, parameter table, gravity, soil state, scaling, output).
 add_library(burrow_common
   common/cycle.cpp
+  common/cycle_rules.cpp
   common/dataset.cpp
   common/error.cpp
   common/gravity.cpp

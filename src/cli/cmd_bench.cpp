@@ -98,8 +98,8 @@ void AddBenchCommand(CLI::App& app) {
     ref_opt.atol_length = 1e-14;
     ref_opt.atol_velocity = 1e-10;
     RunSummary ref_run = rom::RunCycles(l.scene, ref_opt);
-    if (ref_run.status != "ok")
-      throw InputError("bench: the reference run (rtol 1e-11) did not complete: " + ref_run.status + " " + ref_run.message);
+    if (ref_run.status != RunStatus::Ok)
+      throw InputError("bench: the reference run (rtol 1e-11) did not complete: " + std::string(RunStatusName(ref_run.status)) + " " + ref_run.message);
     Quantities ref = Extract(ref_run);
     std::ostringstream csv;
     csv << "rtol,median_ms,steps,rhs_evals,err_W_tot,err_advance,err_ER_S_SE,err_v_SE,err_v_TPO,err_F_T_target,"
@@ -125,7 +125,7 @@ void AddBenchCommand(CLI::App& app) {
                      Rel(q.v_SE, ref.v_SE),   Rel(q.v_TPO, ref.v_TPO),   Rel(q.F_T_target, ref.F_T_target)};
       double emax = *std::max_element(e, e + 6);
       std::printf("%8.0e %10.3f %7ld %10.2e %10.2e %10.2e %10.2e %10.2e %10.2e%s\n", rtol, med, r.solver.steps, e[0], e[1],
-                  e[2], e[3], e[4], e[5], r.status == "ok" ? "" : ("  " + r.status).c_str());
+                  e[2], e[3], e[4], e[5], r.status == RunStatus::Ok ? "" : ("  " + std::string(RunStatusName(r.status))).c_str());
       csv << FormatValue(rtol) << ',' << FormatValue(med) << ',' << r.solver.steps << ',' << r.solver.rhs_evals;
       for (double x : e) csv << ',' << FormatValue(std::max(x, 1e-16));
       csv << ',' << FormatValue(std::max(emax, 1e-16)) << '\n';

@@ -313,7 +313,7 @@ ProbePose ClosedPose(const ProbeDimensions& d, double z) {
   return pose;
 }
 
-// wished-in-place installation (dem.probe_install = "wished_in_place"): no IP. The installed state
+// wished-in-place installation (ip.install = "wished_in_place"): no IP. The installed state
 // is cached next to the bed (CACHE/<key>.installed.bed, key = the bed's inputs plus the keys below;
 // what the settling reported in <key>.installed.json), so a cycle run again skips the settling.
 const std::vector<std::string>& InstallInputKeys() {
@@ -408,7 +408,7 @@ bool IpStage(DemContext& c) {
   if (z_end < 2.0 * model.spec.r_max)
     throw InputError("ip.depth = " + FormatValue(sc.ip.depth) + " m: the settled bed is only " + FormatValue(surface) +
                      " m deep (dem.chamber_scale x chamber.height); the cone point must stay two grains above the floor");
-  if (sc.dem.probe_install == "wished_in_place" && a.stage != "ip") return WishedInPlaceStage(c, z_end);
+  if (sc.ip.install == "wished_in_place" && a.stage != "ip") return WishedInPlaceStage(c, z_end);
   ProbePose pose = ClosedPose(d, z_start);
   ProbeRates rates;
   rates.v_cone = rates.v_shaft = -sc.ip.velocity;
@@ -575,7 +575,7 @@ bool CycleStage(DemContext& c) {
   out.gravity = sc.gravity;
   out.status = m.status(), out.message = m.message();
   if (!m.finished()) {
-    out.status = g_dem_stop ? "interrupted" : "dem_failure";
+    out.status = g_dem_stop ? RunStatus::Interrupted : RunStatus::DemFailure;
     out.message = g_dem_stop ? "interrupted (SIGINT/SIGTERM) in " + std::string(StageName(m.stage()))
                              : "the DEM stopped in " + std::string(StageName(m.stage())) + ": " + r.BriefReport() +
                                    "; largest overlaps / radius: " + OverlapReport(st, m.probe().parts());
@@ -584,7 +584,7 @@ bool CycleStage(DemContext& c) {
   out.F_S_r_peak = peak.F_peak, out.F_S_r_target = m.F_S_r_target(), out.F_Tcyl_r_target = m.F_Tcyl_r_target();
   out.stages = m.stages();
   const bool through_tac = !m.stages().empty() && m.stages().back().stage == Stage::TAC;
-  out.cycles_completed = m.finished() && m.status() == "ok" && through_tac ? 1 : 0;
+  out.cycles_completed = m.finished() && m.status() == RunStatus::Ok && through_tac ? 1 : 0;
   out.advance_per_cycle = out.cycles_completed ? m.shaft_advance() : 0.0;
   out.depth_reached = surface - m.probe().pose().z_cone_point;
   out.work = m.works();
@@ -601,9 +601,9 @@ bool CycleStage(DemContext& c) {
   }
   c.summary["cycle_solver"] = {{"wall_time_s", wall}, {"steps", steps}, {"time_step", model.dt},
                                {"simulated_time", st.time - t_cycle0}};
-  if (out.status == "dem_failure") c.status = "dem_failure";
-  else if (out.status == "interrupted") c.status = "interrupted";
-  else if (c.status == "ok" || c.status == "porosity_off_target") c.cycle_status = out.status;
+  if (out.status == RunStatus::DemFailure) c.status = "dem_failure";
+  else if (out.status == RunStatus::Interrupted) c.status = "interrupted";
+  else if (c.status == "ok" || c.status == "porosity_off_target") c.cycle_status = RunStatusName(out.status);
 
   std::ostringstream ts;
   ts << kTimeSeriesHeader;
@@ -639,7 +639,7 @@ bool CycleStage(DemContext& c) {
                         {{"ER_S", "timeseries.csv", "1:4"}, {"ER_T", "timeseries.csv", "1:5"}}}, &why);
     if (!ok) std::fprintf(stderr, "burrow: warning: figures skipped: %s\n", why.c_str());
   }
-  return out.status == "ok";
+  return out.status == RunStatus::Ok;
 }
 
 struct Stage {

@@ -186,7 +186,7 @@ std::optional<double> ModelNumber(const Level& L, const std::string& key, std::s
   const RunSummary& r = L.run;
   auto completed = [&]() {
     if (r.cycles_completed >= 1) return true;
-    *why = "no cycle completed (status " + r.status + (r.message.empty() ? "" : ": " + r.message) + ")";
+    *why = "no cycle completed (status " + std::string(RunStatusName(r.status)) + (r.message.empty() ? "" : ": " + r.message) + ")";
     return false;
   };
   double W = r.work.total();
@@ -211,7 +211,7 @@ std::optional<double> ModelNumber(const Level& L, const std::string& key, std::s
     BURROW_ASSERT(std::find(known.begin(), known.end(), key) != known.end(), "no model value for quantity " + key);
     v = calibration::ModelValue(r, key);
     if (!v && completed()) {
-      if (r.work.total() > 0) *why = key + ": the run did not reach the stage that gives it (status " + r.status + ")";
+      if (r.work.total() > 0) *why = key + ": the run did not reach the stage that gives it (status " + RunStatusName(r.status) + ")";
       else *why = "W_tot = " + FormatValue(W) + " J is not positive";
     }
   }
@@ -225,7 +225,7 @@ std::optional<double> ModelNumber(const Level& L, const std::string& key, std::s
 /// The model's category for `key` ("se_end", "tpo_end", "tae_end").
 std::optional<std::string> ModelCategory(const Level& L, const std::string& key, std::string* why) {
   auto c = calibration::ModelCategory(L.run, key);
-  if (!c) *why = key + ": stage not reached (status " + L.run.status + ")";
+  if (!c) *why = key + ": stage not reached (status " + RunStatusName(L.run.status) + ")";
   return c;
 }
 
@@ -923,10 +923,10 @@ void RunPaper(const Args& a) {
     }
     const RunSummary& r = L.run;
     std::fprintf(stderr, "burrow paper: N = %-3s  %s, %d cycle(s), advance %.3g cm, W_tot %.4g J (%.0f ms)\n",
-                 L.label.c_str(), r.status.c_str(), r.cycles_completed, 100 * r.advance_per_cycle, r.work.total(),
+                 L.label.c_str(), RunStatusName(r.status), r.cycles_completed, 100 * r.advance_per_cycle, r.work.total(),
                  1e3 * r.solver.wall_time_s);
-    if (r.status != "ok")
-      std::fprintf(stderr, "burrow: warning: N = %s: %s%s%s\n", L.label.c_str(), r.status.c_str(),
+    if (r.status != RunStatus::Ok)
+      std::fprintf(stderr, "burrow: warning: N = %s: %s%s%s\n", L.label.c_str(), RunStatusName(r.status),
                    r.message.empty() ? "" : ": ", r.message.c_str());
   }
   std::vector<Row> rows = BuildRows(ds, levels, a.tolerance);

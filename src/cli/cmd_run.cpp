@@ -228,7 +228,7 @@ void AddRunCommand(CLI::App& app) {
                " N; F_S,r,peak = " + FormatValue(r.F_S_r_peak) + " N, F_S,r,target = " + FormatValue(r.F_S_r_target) +
                " N, F_Tcyl,r,target = " + FormatValue(r.F_Tcyl_r_target) + " N\n" +
                "advance per cycle " + FormatValue(100 * r.advance_per_cycle) + " cm, depth reached " +
-               FormatValue(r.depth_reached) + " m, status " + r.status + (r.message.empty() ? "" : " (" + r.message + ")") +
+               FormatValue(r.depth_reached) + " m, status " + RunStatusName(r.status) + (r.message.empty() ? "" : " (" + r.message + ")") +
                ", wall time " + FormatValue(r.solver.wall_time_s * 1e3) + " ms\n";
     }
     if (!s.gravity.body.empty()) summary["gravity"]["body"] = s.gravity.body;

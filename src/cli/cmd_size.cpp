@@ -72,7 +72,7 @@ void AddSizeCommand(CLI::App& app) {
                 r.energy, 100 * r.advance_per_cycle, v.energy_per_m);
     std::printf("  first cycle:");
     for (size_t i = 0; i < 6 && i < v.stages.size(); ++i)
-      std::printf(" %s %s (ER_S %.3f)", StageName(v.stages[i].stage), v.stages[i].end.c_str(), v.stages[i].ER_S_end);
+      std::printf(" %s %s (ER_S %.3f)", StageName(v.stages[i].stage), StageEndName(v.stages[i].end), v.stages[i].ER_S_end);
     // Table 2: forces and energies ~ N at fixed geometry; the 1 g equivalent tells how the design moves
     std::printf("\n  Table 2 reading: at fixed geometry anchor forces and works scale with N, so this design needs\n"
                 "  F/N = %.4g N and W/N = %.4g J per cycle per unit N; a force limit F_max is met up to N = F_max/(F/N)%s,\n"

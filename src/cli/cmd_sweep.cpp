@@ -132,7 +132,7 @@ void AddSweepCommand(CLI::App& app) {
       try {
         Scene s = rom::SweepPointScene(base.scene, spec, design[i]);
         RunSummary r = rom::RunCycles(s);
-        status = r.status;
+        status = RunStatusName(r.status);
         message = r.message;
         outputs = rom::SweepOutputs(r);
       } catch (const std::exception& e) {

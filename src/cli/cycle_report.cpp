@@ -14,7 +14,7 @@ std::string StageTable(const RunSummary& r) {
   t << line;
   for (const auto& s : r.stages) {
     std::snprintf(line, sizeof line, "%-5d %-4s %-5s %9.4f %9.4f %9.3f %7.4f %7.4f %10.4g %10.4g %10.4g %10.4g\n",
-                  s.cycle, StageName(s.stage), s.end.c_str(), s.t_end, s.t_end - s.t_start, 100 * s.tip_advance,
+                  s.cycle, StageName(s.stage), StageEndName(s.end), s.t_end, s.t_end - s.t_start, 100 * s.tip_advance,
                   s.ER_S_end, s.ER_T_end, s.F_S_r_end, s.F_Tcyl_r_end, s.v_S_r_mean, s.work);
     t << line;
   }

@@ -19,11 +19,97 @@ const char* StageName(Stage s) {
   BURROW_ASSERT(false, "unhandled stage");
 }
 
+namespace {
+struct EndInfo {
+  StageEnd end;
+  const char* name;
+  const char* meaning;
+};
+constexpr EndInfo kEnds[] = {
+    {StageEnd::C1, "C1", "the shaft anchor reached its target force F_S,r,target"},
+    {StageEnd::C2, "C2", "the shaft anchor reached its expansion limit ER_S,max"},
+    {StageEnd::C3, "C3", "the shaft anchor could no longer push the tip (mu_p F_S,r < Q_T)"},
+    {StageEnd::C4, "C4", "the tip advanced its limit of cycle.advance_max cone diameters"},
+    {StageEnd::C5, "C5", "the tip anchor reached its target force F_Tcyl,r,target"},
+    {StageEnd::C6, "C6", "the tip anchor reached its expansion limit ER_T,max"},
+    {StageEnd::C7, "C7", "the shaft anchor is back at its original diameter"},
+    {StageEnd::C8, "C8", "the shaft has advanced as far as the tip"},
+    {StageEnd::C10, "C10", "the tip anchor is back at its original size"},
+    {StageEnd::AnchorSlip, "anchor_slip", "C9: the tip anchor slipped (mu F_Tcyl,r < Q_S) while the shaft was pulled"},
+    {StageEnd::SolverFailure, "solver_failure", "the integrator failed (the run's message says where)"},
+    {StageEnd::Timeout, "timeout", "the stage did not end within its time limit"},
+};
+
+struct StatusInfo {
+  RunStatus status;
+  const char* name;
+};
+constexpr StatusInfo kStatuses[] = {
+    {RunStatus::Ok, "ok"},
+    {RunStatus::AnchorSlip, "anchor_slip"},
+    {RunStatus::NoAdvance, "no_advance"},
+    {RunStatus::SolverFailure, "solver_failure"},
+    {RunStatus::Timeout, "timeout"},
+    {RunStatus::ChamberBottom, "chamber_bottom"},
+    {RunStatus::TargetNotReached, "target_not_reached"},
+    {RunStatus::InvalidInput, "invalid_input"},
+    {RunStatus::Interrupted, "interrupted"},
+    {RunStatus::DemFailure, "dem_failure"},
+    {RunStatus::NotSettled, "not_settled"},
+    {RunStatus::PorosityOffTarget, "porosity_off_target"},
+    {RunStatus::LiggghtsError, "liggghts_error"},
+    {RunStatus::ParticlesLost, "particles_lost"},
+    {RunStatus::Incomplete, "incomplete"},
+    {RunStatus::InputsOnly, "inputs_only"},
+    {RunStatus::InvalidScene, "invalid_scene"},
+};
+
+const EndInfo& InfoOf(StageEnd e) {
+  for (const auto& i : kEnds)
+    if (i.end == e) return i;
+  BURROW_ASSERT(false, "unhandled stage end");
+}
+}  // namespace
+
+const char* StageEndName(StageEnd e) { return InfoOf(e).name; }
+const char* StageEndMeaning(StageEnd e) { return InfoOf(e).meaning; }
+bool IsCriterion(StageEnd e) {
+  return e != StageEnd::AnchorSlip && e != StageEnd::SolverFailure && e != StageEnd::Timeout;
+}
+std::optional<StageEnd> StageEndFromName(std::string_view name) {
+  for (const auto& i : kEnds)
+    if (name == i.name) return i.end;
+  return std::nullopt;
+}
+
+const char* RunStatusName(RunStatus s) {
+  for (const auto& i : kStatuses)
+    if (i.status == s) return i.name;
+  BURROW_ASSERT(false, "unhandled run status");
+}
+std::optional<RunStatus> RunStatusFromName(std::string_view name) {
+  for (const auto& i : kStatuses)
+    if (name == i.name) return i.status;
+  return std::nullopt;
+}
+
+std::ostream& operator<<(std::ostream& os, StageEnd e) { return os << StageEndName(e); }
+std::ostream& operator<<(std::ostream& os, RunStatus s) { return os << RunStatusName(s); }
+
+RunStatus StatusOf(StageEnd failure) {
+  switch (failure) {
+    case StageEnd::AnchorSlip: return RunStatus::AnchorSlip;
+    case StageEnd::SolverFailure: return RunStatus::SolverFailure;
+    case StageEnd::Timeout: return RunStatus::Timeout;
+    default: BURROW_ASSERT(false, "a criterion is not a failure");
+  }
+}
+
 nlohmann::json ToJson(const RunSummary& s) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& r : s.stages)
     stages.push_back({{"name", StageName(r.stage)},      {"cycle", r.cycle},
-                      {"end", r.end},                    {"t_start", r.t_start},
+                      {"end", StageEndName(r.end)},                    {"t_start", r.t_start},
                       {"t_end", r.t_end},                {"ER_S_end", r.ER_S_end},
                       {"ER_T_end", r.ER_T_end},          {"tip_advance", r.tip_advance},
                       {"shaft_advance", r.shaft_advance}, {"F_S_r_end", r.F_S_r_end},
@@ -33,7 +119,7 @@ nlohmann::json ToJson(const RunSummary& s) {
   nlohmann::json j = {
       {"engine", s.engine},
       {"gravity", {{"g", s.gravity.g}, {"N", s.gravity.N}}},
-      {"status", s.status},
+      {"status", RunStatusName(s.status)},
       {"ip", {{"depth", s.ip.depth}, {"Q_T_end", s.ip.Q_T_end}, {"Q_S_max", s.ip.Q_S_max}}},
       {"F_S_r_peak", s.F_S_r_peak},
       {"F_S_r_target", s.F_S_r_target},
@@ -91,7 +177,9 @@ RunSummary SummaryFromJson(const nlohmann::json& j, const std::string& origin) {
   if (!j.is_object()) throw InputError(origin + ": a summary must be a JSON object");
   RunSummary s;
   s.engine = Text(j, "engine", origin);
-  s.status = Text(j, "status", origin);
+  const std::string status = Text(j, "status", origin);
+  if (auto st = RunStatusFromName(status)) s.status = *st;
+  else throw InputError(origin + ": status \"" + status + "\" is not a status burrow writes (docs/summary.md)");
   if (!j.contains("gravity") || !j["gravity"].is_object()) throw InputError(origin + ": key gravity is missing");
   s.gravity = GravityFromN(Num(j["gravity"], "N", origin + " gravity"), origin + ": gravity.N");
   if (j.contains("ip")) {
@@ -108,7 +196,9 @@ RunSummary SummaryFromJson(const nlohmann::json& j, const std::string& origin) {
     StageRecord r;
     r.stage = StageFromName(Text(st, "name", w), w);
     r.cycle = st.contains("cycle") ? Count(st, "cycle", w, 1) : 1;
-    r.end = Text(st, "end", w);
+    const std::string end = Text(st, "end", w);
+    if (auto e = StageEndFromName(end)) r.end = *e;
+    else throw InputError(w + ": end \"" + end + "\" is not a stage end burrow writes (C1..C10, anchor_slip, solver_failure, timeout)");
     r.t_start = Num(st, "t_start", w), r.t_end = Num(st, "t_end", w);
     r.ER_S_end = Num(st, "ER_S_end", w), r.ER_T_end = Num(st, "ER_T_end", w);
     r.tip_advance = Num(st, "tip_advance", w);

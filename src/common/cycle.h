@@ -10,7 +10,10 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/gravity.h"
@@ -21,11 +24,58 @@ enum class Stage { SE, TPO, TAE, SC, SR, TAC };
 inline constexpr int kStageCount = 6;
 const char* StageName(Stage s);
 
+/// How a stage ended: one of the study's criteria (C9 is never an end: a tip anchor that slips in SR
+/// ends the stage as AnchorSlip), or the trouble that stopped the run in that stage.
+enum class StageEnd {
+  C1, C2, C3, C4, C5, C6, C7, C8, C10,
+  AnchorSlip,     ///< C9: the tip anchor's capacity fell below the shaft resistance in SR
+  SolverFailure,  ///< the ROM's integrator failed
+  Timeout,        ///< the stage did not end within the stage time limit
+};
+/// "C1".."C10", "anchor_slip", "solver_failure", "timeout" (the summary's stage "end")
+const char* StageEndName(StageEnd e);
+/// what the end means, in words (below the stage table)
+const char* StageEndMeaning(StageEnd e);
+/// a criterion of the study (C1..C10), as opposed to a failure
+bool IsCriterion(StageEnd e);
+
+/// Why a run stopped ("ok": every cycle asked for completed, or the target depth was reached).
+enum class RunStatus {
+  Ok,
+  AnchorSlip,         ///< C9 in SR
+  NoAdvance,          ///< TPO ended without the tip advancing (C3 at its start)
+  SolverFailure,      ///< the ROM's integrator failed
+  Timeout,            ///< a stage did not end within the stage time limit
+  ChamberBottom,      ///< the cone point would pass the chamber bottom
+  TargetNotReached,   ///< cycle.target_depth not reached within cycle.cycles
+  InvalidInput,       ///< a parameter combination outside a sub-model's validity
+  Interrupted,        ///< SIGINT / SIGTERM
+  DemFailure,         ///< the DEM stopped (overlap limit, lost grains) before the stage machine ended
+  NotSettled,         ///< the DEM bed did not settle
+  PorosityOffTarget,  ///< the DEM bed settled off its target porosity
+  LiggghtsError,      ///< a LIGGGHTS run reported an error
+  ParticlesLost,      ///< a LIGGGHTS run lost grains
+  Incomplete,         ///< a LIGGGHTS run ended before its stage did
+  InputsOnly,         ///< burrow run --stage inputs: no cycle was run
+  InvalidScene,       ///< calibration: the parameter vector made an invalid scene
+};
+/// the summary's "status" word ("ok", "anchor_slip", ...)
+const char* RunStatusName(RunStatus s);
+/// the status for a stage end that stopped the run (AnchorSlip, SolverFailure, Timeout)
+RunStatus StatusOf(StageEnd failure);
+/// writes the name (StageEndName, RunStatusName)
+std::ostream& operator<<(std::ostream& os, StageEnd e);
+std::ostream& operator<<(std::ostream& os, RunStatus s);
+
+/// The stage end or run status named `name` (as in a summary file), or nullopt.
+std::optional<StageEnd> StageEndFromName(std::string_view name);
+std::optional<RunStatus> RunStatusFromName(std::string_view name);
+
 /// One stage of one cycle, as reported in the stage table and the summary JSON.
 struct StageRecord {
   Stage stage = Stage::SE;
   int cycle = 1;               ///< [-] 1-based cycle number
-  std::string end;             ///< criterion that ended it ("C1".."C10") or a failure word
+  StageEnd end = StageEnd::C1; ///< the criterion that ended it, or the failure that stopped the run
   double t_start = 0.0;        ///< [s]
   double t_end = 0.0;          ///< [s]
   double ER_S_end = 0.0;       ///< [-] shaft expansion ratio at the end
@@ -61,7 +111,7 @@ struct SolverStats {
 struct RunSummary {
   std::string engine = "rom";  ///< "rom" or "dem"
   Gravity gravity;
-  std::string status = "ok";   ///< "ok", or why the run stopped: "anchor_slip", "no_push", "solver_failure", ...
+  RunStatus status = RunStatus::Ok;  ///< Ok, or why the run stopped
   std::string message;         ///< human-readable detail for a non-ok status
   IpResult ip;
   double F_S_r_peak = 0.0;       ///< [N] steady force of the constant-velocity expansion (first cycle)

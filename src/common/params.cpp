@@ -139,6 +139,11 @@ std::vector<ParamDef> BuildTable() {
       Positive("ip.velocity", "m/s", 0.4, 100.0, "initial penetration velocity", REAL(ip.velocity)),
       Positive("ip.depth", "m", 0.34, 100.0, "cone-point depth at the end of the initial penetration",
                REAL(ip.depth)),
+      Choice("ip.install", {"ip", "wished_in_place"}, "ip",
+             "how the probe gets to ip.depth before the cycle: pushed (the initial penetration) or wished in place "
+             "(the DEM removes the grains overlapping the closed probe and settles the bed around it). Both engines "
+             "read it: without an IP, Q_S,max = 0 in the TAE target",
+             TEXT(ip.install)),
 
       Positive("cycle.peak_velocity", "m/s", 0.02, 10.0, "SE constant radial velocity for F_S,r,peak",
                REAL(cycle.peak_velocity)),
@@ -269,11 +274,6 @@ std::vector<ParamDef> BuildTable() {
                        INT(dem.checkpoint_every)), "steps"),
       WithUnit(Integer("dem.vtk_every", 0, 0, 2e9, "VTK particle snapshot interval (0: only the final bed)",
                        INT(dem.vtk_every)), "steps"),
-      Choice("dem.probe_install", {"ip", "wished_in_place"}, "ip",
-             "how the probe gets to ip.depth before the cycle: pushed (the initial penetration) or wished in place "
-             "(grains overlapping the closed probe removed, the bed settled around it; skips the IP). The ROM "
-             "follows it in the TAE target: Q_S,max = 0 without an IP",
-             TEXT(dem.probe_install)),
       Real("dem.probe_stiffness_scale", "-", 1.0, 0.0, 0.0, false, 1.0, false,
            "G_scale of grains and walls while the probe moves (IP, cycle); the bed settles with "
            "dem.stiffness_scale (0: the same). Stiffer grains keep overlaps small where the probe jams them",

@@ -51,6 +51,7 @@ struct ProbeSpec {
 struct IpSpec {
   double velocity = {};  ///< [m/s] constant initial penetration velocity
   double depth = {};    ///< [m] depth of the cone point at the end of IP
+  std::string install = {};  ///< "ip" (pushed to ip.depth) or "wished_in_place" (installed, bed settled around it)
 };
 
 /// The self-burrowing cycle (Wang et al. 2024, section 3), one definition for both engines.
@@ -122,7 +123,6 @@ struct DemSceneSpec {
   int threads = {};                 ///< [-] OpenMP threads (0: all); --threads overrides
   int checkpoint_every = {};        ///< [steps] checkpoint interval while settling (0: off)
   int vtk_every = {};               ///< [steps] VTK snapshot interval (0: only the final bed)
-  std::string probe_install = {};   ///< "ip" (pushed to ip.depth) or "wished_in_place" (installed, bed settled around it)
   double probe_stiffness_scale = {};  ///< [-] G_scale while the probe moves (0: dem.stiffness_scale)
   double max_overlap = {};          ///< [-] overlap / radius limit while the probe moves
   double peak_expansion = {};       ///< [-] ER_S where the constant-velocity expansion for F_S,r,peak stops

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <optional>
 
+#include "common/cycle_rules.h"
 #include "common/error.h"
 #include "common/soil_state.h"
 #include "rom/anchor.h"
@@ -52,14 +53,21 @@ struct Anchor {
   Hysteresis h;
 };
 
-struct Context {
+// The run's constants: the scene and what is derived from it once.
+struct CycleModel {
   const Scene* scene = nullptr;
   ProbeGeometry g;
-  double rho_b = 0.0;
+  double rho_b = 0.0;        // [kg/m3] bulk density
+  double advance_max = 0.0;  // [m] C4 limit
+};
+
+// The mutable mode state the integrator's callbacks read: the stage, the anchors' control and
+// hysteresis, the resistances over the current stage's range.
+struct Context {
+  const CycleModel* m = nullptr;
   Stage stage = Stage::SE;
   Anchor shaft, tip;
   double z_cone0 = 0.0, z_shaft0 = 0.0;  // [m] depths at the cycle's start
-  double advance_max = 0.0;              // [m] C4 limit
   // tip resistance and lateral cone force over the TPO range (linear in depth between the ends)
   double QT0 = 0.0, QT1 = 0.0, qc0 = 0.0, qc1 = 0.0;
   // shaft resistance over the SR range
@@ -83,8 +91,8 @@ double ShaftRelaxation(const Context& c, double d_tip) { return std::exp(-d_tip 
 // tip anchor force lost as the shaft contracts (SC closure): 1 - iota (1 - u_S / u_S,SC start)
 double TipRelaxation(const Context& c, double u_S) {
   if (c.stage == Stage::SC && c.u_S_sc_start > 0.0)
-    return 1.0 - c.scene->rom.interaction * (1.0 - std::max(0.0, u_S) / c.u_S_sc_start);
-  return c.sc_done ? 1.0 - c.scene->rom.interaction : 1.0;
+    return 1.0 - c.m->scene->rom.interaction * (1.0 - std::max(0.0, u_S) / c.u_S_sc_start);
+  return c.sc_done ? 1.0 - c.m->scene->rom.interaction : 1.0;
 }
 
 double LoadingForce(const Anchor& a, double u, double relax) { return relax * a.curve->Force(u / a.R0); }
@@ -106,20 +114,20 @@ double SoilForce(const Anchor& a, double u, double relax) {
 double ReloadOffset(const Anchor& a) { return 1e-7 * a.R0; }
 
 double QT(const Context& c, double d_tip) {
-  const auto& rom = c.scene->rom;
-  double reduction = c.scene->cycle.oscillation_velocity > 0.0 ? 1.0 - rom.oscillation_reduction : 1.0;
-  double t = d_tip / c.advance_max;
+  const auto& rom = c.m->scene->rom;
+  double reduction = c.m->scene->cycle.oscillation_velocity > 0.0 ? 1.0 - rom.oscillation_reduction : 1.0;
+  double t = d_tip / c.m->advance_max;
   return reduction * Lerp(c.QT0, c.QT1, t) * -std::expm1(-d_tip / rom.mobilisation_length);
 }
 
 double LateralConeForce(const Context& c, double d_tip) {
-  if (c.scene->cycle.oscillation_velocity <= 0.0) return 0.0;
-  return c.scene->rom.lateral_cone_factor * Lerp(c.qc0, c.qc1, d_tip / c.advance_max) * c.g.A_x;
+  if (c.m->scene->cycle.oscillation_velocity <= 0.0) return 0.0;
+  return c.m->scene->rom.lateral_cone_factor * Lerp(c.qc0, c.qc1, d_tip / c.m->advance_max) * c.m->g.A_x;
 }
 
 double QS(const Context& c, double d_shaft, double d_tip) {
   double t = d_tip > 0.0 ? d_shaft / d_tip : 0.0;
-  return Lerp(c.QS0, c.QS1, t) * -std::expm1(-d_shaft / c.scene->rom.mobilisation_length);
+  return Lerp(c.QS0, c.QS1, t) * -std::expm1(-d_shaft / c.m->scene->rom.mobilisation_length);
 }
 
 // int_0^D (a + b x) (1 - exp(-x / delta)) dx
@@ -137,16 +145,16 @@ struct PathWorks {
 };
 
 PathWorks PathWorksSoFar(const Context& c, const double* y) {
-  const CycleSpec& cy = c.scene->cycle;
-  const RomSpec& rom = c.scene->rom;
+  const CycleSpec& cy = c.m->scene->cycle;
+  const RomSpec& rom = c.m->scene->rom;
   PathWorks w;
   if (c.stage == Stage::TPO) {
     double D = y[kDTip];
     double reduction = cy.oscillation_velocity > 0.0 ? 1.0 - rom.oscillation_reduction : 1.0;
-    w.W_TP = reduction * MobilisedIntegral(c.QT0, (c.QT1 - c.QT0) / c.advance_max, rom.mobilisation_length, D);
+    w.W_TP = reduction * MobilisedIntegral(c.QT0, (c.QT1 - c.QT0) / c.m->advance_max, rom.mobilisation_length, D);
     if (cy.oscillation_velocity > 0.0)  // W_TO = int |F_x| v_TO dt with dt = dd / v_p
-      w.W_TO = cy.oscillation_velocity / cy.tip_velocity * rom.lateral_cone_factor * c.g.A_x *
-               (c.qc0 * D + 0.5 * (c.qc1 - c.qc0) * D * D / c.advance_max);
+      w.W_TO = cy.oscillation_velocity / cy.tip_velocity * rom.lateral_cone_factor * c.m->g.A_x *
+               (c.qc0 * D + 0.5 * (c.qc1 - c.qc0) * D * D / c.m->advance_max);
   } else if (c.stage == Stage::SR && y[kDTip] > 0.0) {
     w.W_SR = MobilisedIntegral(c.QS0, (c.QS1 - c.QS0) / y[kDTip], rom.mobilisation_length, y[kDShaft]);
   }
@@ -180,27 +188,19 @@ int StateRates(const Context& c, const Forces& f, const double* y, double* d) {
   // an anchor cannot close below its original size: at u = 0 it rests on its stop
   if (c.shaft.control == Control::Force && y[kUS] <= 0.0 && y[kVS] <= 0.0 && f.a_S <= 0.0) d[kUS] = d[kVS] = 0.0;
   if (c.tip.control == Control::Force && y[kUT] <= 0.0 && y[kVT] <= 0.0 && f.a_T <= 0.0) d[kUT] = d[kVT] = 0.0;
-  d[kDTip] = c.stage == Stage::TPO ? c.scene->cycle.tip_velocity : 0.0;
-  d[kDShaft] = c.stage == Stage::SR ? c.scene->cycle.retraction_velocity : 0.0;
+  d[kDTip] = c.stage == Stage::TPO ? c.m->scene->cycle.tip_velocity : 0.0;
+  d[kDShaft] = c.stage == Stage::SR ? c.m->scene->cycle.retraction_velocity : 0.0;
   return 0;
 }
 
-// the powers that the quadratures integrate [W] (W_TP, W_TO, W_SR: PathWorksSoFar)
-void WorkRates(const Context& c, const Forces& f, const double* y, double* q) {
-  for (int i = 0; i < kWorks; ++i) q[i] = 0.0;
-  double P_S = std::abs(f.F_S * y[kVS]);
-  double P_T = std::abs(f.F_T * y[kVT]);
-  switch (c.stage) {
-    case Stage::SE: q[kWSE] = P_S; break;
-    case Stage::TPO: q[kWSE] = P_S; break;  // eq. (2) books all shaft expansion, also while it holds its force in TPO
-    case Stage::TAE: q[kWTAE] = P_T; break;
-    case Stage::SC:
-      q[kWSC] = P_S;
-      q[kWTAE] = P_T;  // the tip anchor expanding to hold its target (eq. 5)
-      break;
-    case Stage::SR: q[kWTAE] = P_T; break;
-    case Stage::TAC: q[kWTAC] = P_T; break;
-  }
+// the powers that the quadratures integrate [W], booked by stage as common/cycle_rules.h says
+// (W_TP, W_TO, W_SR: PathWorksSoFar)
+void QuadratureRates(const Context& c, const Forces& f, const double* y, double* q) {
+  MotionPowers p;
+  p.shaft_radial = std::abs(f.F_S * y[kVS]);
+  p.tip_radial = std::abs(f.F_T * y[kVT]);
+  const Works w = burrow::WorkRates(c.stage, p);
+  q[kWSE] = w.W_SE, q[kWTP] = 0.0, q[kWTO] = 0.0, q[kWTAE] = w.W_TAE, q[kWSC] = w.W_SC, q[kWSR] = 0.0, q[kWTAC] = w.W_TAC;
 }
 
 // (the callbacks read the serial vectors' data directly: N_VGetArrayPointer is two calls into
@@ -214,7 +214,7 @@ int Rhs(double /*t*/, N_Vector yv, N_Vector ydot, void* data) {
 int QuadRhs(double /*t*/, N_Vector yv, N_Vector qdot, void* data) {
   const Context& c = *static_cast<const Context*>(data);
   const double* y = NV_DATA_S(yv);
-  WorkRates(c, Evaluate(c, y), y, NV_DATA_S(qdot));
+  QuadratureRates(c, Evaluate(c, y), y, NV_DATA_S(qdot));
   return 0;
 }
 
@@ -231,7 +231,7 @@ int ErkRhs(double /*t*/, N_Vector zv, N_Vector zdot, void* data) {
   ExpandExplicit(c, NV_DATA_S(zv), y);
   double* d = NV_DATA_S(zdot);
   Forces f = Evaluate(c, y);
-  WorkRates(c, f, y, q);
+  QuadratureRates(c, f, y, q);
   int flag = StateRates(c, f, y, dy);
   for (int i = 0; i < kExplicitStates; ++i) d[i] = dy[i];
   for (int k = 0; k < int(std::size(kExplicitWorks)); ++k) d[kExplicitStates + k] = q[kExplicitWorks[k]];
@@ -252,28 +252,28 @@ std::array<bool, kRoots> ActiveRoots(const Context& c) {
 }
 
 void RootValues(const Context& c, const double* y, double* g) {
-  const CycleSpec& cy = c.scene->cycle;
+  const CycleSpec& cy = c.m->scene->cycle;
   for (int i = 0; i < kRoots; ++i) g[i] = 1.0;
   const std::array<bool, kRoots> on = ActiveRoots(c);
   Forces f = Evaluate(c, y);
   const bool shaft_ctrl = c.stage == Stage::SE;  // the settle roots watch the shaft in SE, the tip in TAE
-  if (on[kRootC2] && (c.stage == Stage::SE || c.stage == Stage::TPO)) g[kRootC2] = y[kUS] / c.g.R_S - cy.ER_S_max;
+  if (on[kRootC2] && (c.stage == Stage::SE || c.stage == Stage::TPO)) g[kRootC2] = y[kUS] / c.m->g.R_S - cy.ER_S_max;
   // while holding its target in SC and SR the tip anchor stops at its device limit (C6)
-  if (on[kRootC2] && (c.stage == Stage::SC || c.stage == Stage::SR)) g[kRootC2] = y[kUT] / c.g.R_c - cy.ER_T_max;
+  if (on[kRootC2] && (c.stage == Stage::SC || c.stage == Stage::SR)) g[kRootC2] = y[kUT] / c.m->g.R_c - cy.ER_T_max;
   if (on[kRootSettle]) {
     g[kRootSettle] = (shaft_ctrl ? y[kVS] : y[kVT]) - cy.settle_velocity;
     g[kRootPeak] = shaft_ctrl ? f.a_S : f.a_T;
   }
   switch (c.stage) {
     case Stage::TPO:
-      g[kRootGeom] = y[kDTip] - c.advance_max;                    // C4
-      g[kRootCapacity] = c.scene->probe.friction * f.F_S - f.Q_T;  // C3: F_SA = mu_p F_S,r
+      g[kRootGeom] = y[kDTip] - c.m->advance_max;                    // C4
+      g[kRootCapacity] = ShaftPushMargin(c.m->scene->probe.friction, f.F_S, f.Q_T);  // C3
       break;
-    case Stage::TAE: g[kRootGeom] = y[kUT] / c.g.R_c - cy.ER_T_max; break;  // C6
+    case Stage::TAE: g[kRootGeom] = y[kUT] / c.m->g.R_c - cy.ER_T_max; break;  // C6
     case Stage::SC: g[kRootGeom] = y[kUS]; break;                           // C7
     case Stage::SR:
       g[kRootGeom] = y[kDShaft] - y[kDTip];                         // C8
-      g[kRootCapacity] = c.scene->soil.friction * f.F_T - f.Q_S;    // C9: F_TA = mu F_Tcyl,r
+      g[kRootCapacity] = TipHoldMargin(c.m->scene->soil.friction, f.F_T, f.Q_S);  // C9
       break;
     case Stage::TAC: g[kRootGeom] = y[kUT]; break;  // C10
     default: break;
@@ -581,7 +581,7 @@ CycleSample Sample(const Context& c, double t, int cycle, const double* y, const
   Forces f = Evaluate(c, y);
   CycleSample s;
   s.t = t, s.cycle = cycle, s.stage = c.stage;
-  s.ER_S = y[kUS] / c.g.R_S, s.ER_T = y[kUT] / c.g.R_c;
+  s.ER_S = y[kUS] / c.m->g.R_S, s.ER_T = y[kUT] / c.m->g.R_c;
   s.v_S = y[kVS], s.v_T = y[kVT];
   s.z_tip = c.z_cone0 + y[kDTip], s.z_shaft = c.z_shaft0 + y[kDShaft];
   s.F_S_r = f.F_S, s.F_Tcyl_r = f.F_T, s.Q_T = f.Q_T, s.Q_S = f.Q_S, s.F_x = f.F_x;
@@ -592,342 +592,379 @@ CycleSample Sample(const Context& c, double t, int cycle, const double* y, const
   return s;
 }
 
+
+// How a stage ended: the criterion, or the failure with its message.
+struct StageOutcome {
+  StageEnd end = StageEnd::C1;
+  std::string message;  // for a failure: where and why
+};
+
+using RootHandler = std::function<std::optional<StageOutcome>(const std::array<int, kRoots>&)>;
+
+// One run: the initial penetration's forces, then the cycles, each a sequence of modes of one
+// integrator. The stage rules (targets, increments, limits, records, works) are the shared ones of
+// common/cycle_rules.h; this class holds only the ROM's control flow around them.
+class CycleRun {
+ public:
+  CycleRun(const Scene& scene, const CycleOptions& options, const CycleRecorder& recorder)
+      : scene_(scene), cy_(scene.cycle), options_(options), recorder_(recorder) {
+    model_.scene = &scene;
+    model_.g = MakeProbeGeometry(scene.probe);
+    model_.rho_b = BulkDensity(scene.soil);
+    model_.advance_max = AdvanceLimit(cy_, scene.probe.cone_diameter);
+    c_.m = &model_;
+    c_.shaft.R0 = model_.g.R_S;
+    c_.tip.R0 = model_.g.R_c;
+  }
+
+  RunSummary Run() {
+    auto wall_start = std::chrono::steady_clock::now();
+    out_.engine = "rom";
+    out_.gravity = scene_.gravity;
+    // initial penetration: forces at the end, Q_S grows with depth so its maximum is at the end
+    ip_ = PenetrationAt(scene_, scene_.ip.depth);
+    out_.ip = IpResult{scene_.ip.depth, ip_.Q_T(), ip_.Q_S()};
+    c_.z_cone0 = scene_.ip.depth;
+    c_.z_shaft0 = DepthsClosed(model_.g, scene_.ip.depth).shaft_bot;
+    try {
+      integ_.emplace(&c_, options_);
+      for (int cycle = 1; cycle <= cy_.cycles && out_.status == RunStatus::Ok; ++cycle) {
+        if (!RunCycle(cycle)) break;
+        out_.cycles_completed = cycle;
+        if (cy_.target_depth > 0.0 && c_.z_cone0 >= cy_.target_depth) break;
+        if (cy_.target_depth > 0.0 && cycle == cy_.cycles)
+          Fail(RunStatus::TargetNotReached,
+               "cycle.target_depth not reached within cycle.cycles = " + std::to_string(cy_.cycles));
+      }
+      out_.solver = integ_->Stats();
+      const double* w = integ_->works();
+      out_.work = Works{w[kWSE], w[kWTP], w[kWTO], w[kWTAE], w[kWSC], w[kWSR], w[kWTAC]};
+    } catch (const NumericalError& e) {
+      out_.status = RunStatus::SolverFailure;
+      out_.message = e.what();
+    } catch (const InputError& e) {
+      // a parameter combination outside a sub-model's validity (e.g. soil too soft for the cavity
+      // solution's small elastic strains at this stress): a named status, not a crash
+      out_.status = RunStatus::InvalidInput;
+      out_.message = e.what();
+    }
+    out_.depth_reached = c_.z_cone0;
+    out_.advance_per_cycle = out_.cycles_completed > 0 ? total_advance_ / out_.cycles_completed : 0.0;
+    out_.energy_per_m = total_advance_ > 0.0 ? out_.work.total() / total_advance_ : 0.0;
+    out_.solver.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return out_;
+  }
+
+ private:
+  Integrator& integ() { return *integ_; }
+  double* y() { return integ_->y(); }
+
+  void Fail(RunStatus status, const std::string& message) {
+    out_.status = status;
+    out_.message = message;
+  }
+
+  double WorksSum() {
+    double W = 0.0;
+    for (int i = 0; i < kWorks; ++i) W += integ().works()[i];
+    return W;
+  }
+
+  StageSnapshot Snapshot() { return StageSnapshot{integ().t(), y()[kUS], y()[kUT], WorksSum()}; }
+
+  // the stage record; the next stage starts here
+  void CloseStage(StageEnd end) {
+    integ().AddWorks(PathWorksSoFar(c_, y()));
+    Forces f = Evaluate(c_, y());
+    StageSnapshot now = Snapshot();
+    out_.stages.push_back(MakeStageRecord(c_.stage, cycle_, end, stage_start_, now, StageLoads{f.F_S, f.F_T, f.Q_T},
+                                          y()[kDTip], y()[kDShaft], model_.g.R_S, model_.g.R_c));
+    stage_start_ = now;
+  }
+
+  // a failed stage is recorded with its failure, and the run stops
+  bool StopOnFailure(const StageOutcome& o) {
+    if (IsCriterion(o.end)) return false;
+    Fail(StatusOf(o.end), o.message);
+    CloseStage(o.end);
+    return true;
+  }
+
+  double ShaftOrTipRelaxation(const Anchor& a) {
+    return &a == &c_.shaft ? ShaftRelaxation(c_, y()[kDTip]) : TipRelaxation(c_, y()[kUS]);
+  }
+
+  void TurnToUnloading(Anchor& a, double u) {
+    a.h.F_turn = SoilForce(a, u, ShaftOrTipRelaxation(a));
+    a.h.u_turn = u;
+    a.h.unloading = true;
+  }
+
+  // a force-controlled wall whose soil pushes harder than the actuator moves inwards from rest:
+  // it starts on the elastic unloading branch (the v = 0 root cannot fire at the restart itself)
+  void SettleDirection(Anchor& a, double u, double v) {
+    if (a.control != Control::Force || a.h.unloading || v > 0.0) return;
+    if (a.F_app < SoilForce(a, u, ShaftOrTipRelaxation(a))) TurnToUnloading(a, u);
+  }
+
+  void BeginStage(Stage s) {
+    c_.stage = s;
+    SettleDirection(c_.shaft, y()[kUS], y()[kVS]);
+    SettleDirection(c_.tip, y()[kUT], y()[kVT]);
+    integ().Restart();
+  }
+
+  // an anchor stops where it is and keeps its force (held: it unloads elastically if pulled)
+  void Hold(Anchor& a, int v_index, int u_index) {
+    a.control = Control::Held;
+    y()[v_index] = 0.0;
+    if (!a.h.unloading) TurnToUnloading(a, y()[u_index]);
+  }
+
+  void HoldTipAtLimit() {
+    Hold(c_.tip, kVT, kUT);
+    integ().Restart();
+  }
+
+  // runs the current stage until one of its end events: the criterion, or a failure
+  StageOutcome RunStage(const RootHandler& on_root) {
+    double t_limit = integ().t() + options_.max_stage_time;
+    while (true) {
+      double t_out = t_limit;
+      if (recorder_ && options_.record_interval > 0.0) {
+        if (next_record_ <= integ().t()) {
+          recorder_(Sample(c_, integ().t(), cycle_, y(), integ().works()));
+          next_record_ = integ().t() + options_.record_interval;
+        }
+        t_out = std::min(t_limit, next_record_);
+      }
+      std::array<int, kRoots> found{};
+      int flag = integ().Advance(t_out, found);
+      if (flag < 0)
+        return {StageEnd::SolverFailure, integ().FlagName(flag) + " in " + StageName(c_.stage) + " of cycle " +
+                                             std::to_string(cycle_) + " at t = " + FormatValue(integ().t()) + " s (" +
+                                             integ().last_error() + ")"};
+      if (flag == CV_ROOT_RETURN) {
+        // hysteresis switches first: they change the force law, not the stage
+        bool restart = false;
+        if (found[kRootShaftMode]) {
+          if (c_.shaft.h.unloading) c_.shaft.h.unloading = false;
+          else TurnToUnloading(c_.shaft, y()[kUS]);
+          restart = true;
+        }
+        if (found[kRootTipMode]) {
+          if (c_.tip.h.unloading) c_.tip.h.unloading = false;
+          else TurnToUnloading(c_.tip, y()[kUT]);
+          restart = true;
+        }
+        if (auto end = on_root(found)) return *end;
+        if (restart) integ().Restart();
+        continue;
+      }
+      if (integ().t() >= t_limit - 1e-12)
+        return {StageEnd::Timeout, std::string(StageName(c_.stage)) + " of cycle " + std::to_string(cycle_) +
+                                       " did not end within " + FormatValue(options_.max_stage_time) + " s"};
+    }
+  }
+
+  // The increment-settling rule of common/cycle_rules.h (IncrementSettling) located by two roots:
+  // the velocity falling below settle_velocity, or its peak when that stays below. The next
+  // increment applies the shared ForceIncrements' force; after the last the stage ends on `done`.
+  std::optional<StageOutcome> IncrementRoot(const std::array<int, kRoots>& found, double v, StageEnd done, Anchor& a) {
+    bool settled = found[kRootSettle] || (found[kRootPeak] && v < cy_.settle_velocity);
+    if (!settled) return std::nullopt;
+    if (increment_ >= inc_.count) return StageOutcome{done, {}};
+    ++increment_;
+    a.F_app = inc_.Applied(increment_);
+    integ().Restart();
+    return std::nullopt;
+  }
+
+  // a force-controlled stage of `a` (SE: the shaft, TAE: the tip) in increments to `target`,
+  // ending on `done` or on the expansion-limit criterion `limit`
+  StageOutcome RunIncrements(Stage s, Anchor& a, int v_index, double target, StageEnd done, StageEnd limit) {
+    a.control = Control::Force;
+    inc_ = ForceIncrements{a.curve->Force(0.0), target, cy_.increments};
+    increment_ = 1;
+    a.F_app = inc_.Applied(1);
+    BeginStage(s);
+    if (inc_.AlreadyReached()) return {done, {}};  // the soil already presses with the target force
+    const int limit_root = s == Stage::SE ? kRootC2 : kRootGeom;
+    return RunStage([&](const std::array<int, kRoots>& found) -> std::optional<StageOutcome> {
+      if (found[limit_root]) return StageOutcome{limit, {}};
+      return IncrementRoot(found, y()[v_index], done, a);
+    });
+  }
+
+  // one cycle from rest at the current depth; false when the run stops
+  bool RunCycle(int cycle) {
+    cycle_ = cycle;
+    next_record_ = integ().t();
+    for (int i = 0; i < kStates; ++i) y()[i] = 0.0;
+    c_.sc_done = false;
+    c_.shaft.h = c_.tip.h = Hysteresis{};
+    c_.tip.curve.reset();
+    PartDepths dep = DepthsOpen(model_.g, c_.z_cone0, c_.z_shaft0);
+    if (c_.z_cone0 + model_.advance_max >= scene_.chamber.height) {
+      Fail(RunStatus::ChamberBottom, "the cone point would pass the chamber bottom in cycle " + std::to_string(cycle));
+      return false;
+    }
+    c_.shaft.curve.emplace(scene_, AnchorKind::Shaft, dep.shaft_top, dep.shaft_bot, model_.g.R_S, AnchorTableMax(cy_.ER_S_max));
+    SetAnchorDynamics(c_.shaft, scene_, model_.rho_b, model_.g.mass_shaft);
+    // l = l_r (p0 / 1 kPa)^n_l at the shaft's mid-depth (1 kPa: the study's shaft stress at ~1 g)
+    double p0_shaft = SoilStateAt(scene_.soil, scene_.gravity, 0.5 * (dep.shaft_top + dep.shaft_bot)).p0;
+    c_.relaxation_length = scene_.rom.relaxation_length * std::pow(p0_shaft / 1e3, scene_.rom.relaxation_exponent);
+    double F_peak = c_.shaft.curve->Force(scene_.rom.peak_expansion);
+    double F_target = ShaftAnchorTarget(cy_, F_peak);
+    // TPO and SR resistances at the ends of their ranges (the IP forces at the first cycle's depth)
+    PenetrationForces at_start = cycle == 1 ? ip_ : PenetrationAt(scene_, c_.z_cone0);
+    PenetrationForces at_limit = PenetrationAt(scene_, c_.z_cone0 + model_.advance_max);
+    c_.QT0 = at_start.Q_T(), c_.QT1 = at_limit.Q_T();
+    c_.qc0 = at_start.q_c, c_.qc1 = at_limit.q_c;
+    // Q_S,max of the IP at this depth; none when the probe is wished in place (no IP)
+    const bool no_ip = cycle == 1 && scene_.ip.install == "wished_in_place";
+    double Q_S_ref = no_ip ? 0.0 : at_start.Q_S();
+    if (cycle == 1) out_.F_S_r_peak = F_peak, out_.F_S_r_target = F_target;
+    stage_start_ = Snapshot();
+
+    // SE: force-controlled shaft expansion in increments to the target (C1) or C2
+    c_.tip.control = Control::Held;
+    StageOutcome end = RunIncrements(Stage::SE, c_.shaft, kVS, F_target, StageEnd::C1, StageEnd::C2);
+    if (StopOnFailure(end)) return false;
+    CloseStage(end.end);
+
+    // TPO: tip pushed at v_p with oscillation; the shaft holds F_target (C2, C3, C4)
+    c_.shaft.F_app = F_target;
+    BeginStage(Stage::TPO);
+    end = RunStage([&](const std::array<int, kRoots>& found) -> std::optional<StageOutcome> {
+      if (found[kRootC2]) return StageOutcome{StageEnd::C2, {}};
+      if (found[kRootGeom]) return StageOutcome{StageEnd::C4, {}};
+      if (found[kRootCapacity]) return StageOutcome{StageEnd::C3, {}};
+      return std::nullopt;
+    });
+    if (StopOnFailure(end)) return false;
+    double Q_T_end = QT(c_, y()[kDTip]);
+    CloseStage(end.end);
+    if (NoAdvance(y()[kDTip], scene_.probe.cone_diameter)) {
+      Fail(RunStatus::NoAdvance,
+           "the shaft anchor could not push the tip (C3 at the start of TPO) in cycle " + std::to_string(cycle));
+      return false;
+    }
+
+    // TAE: the shaft is held; the tip anchor expands in increments to (Q_S + Q_T) / mu
+    Hold(c_.shaft, kVS, kUS);  // held: the force stays
+    PartDepths now = DepthsOpen(model_.g, c_.z_cone0 + y()[kDTip], c_.z_shaft0);
+    c_.tip.curve.emplace(scene_, AnchorKind::Tip, now.tip_top, now.tip_bot, model_.g.R_c, AnchorTableMax(cy_.ER_T_max));
+    SetAnchorDynamics(c_.tip, scene_, model_.rho_b, scene_.probe.density * M_PI * model_.g.R_c * model_.g.R_c * model_.g.h_T);
+    double F_T_target = TipAnchorTarget(Q_S_ref, Q_T_end, scene_.soil.friction);
+    if (cycle == 1) out_.F_Tcyl_r_target = F_T_target;
+    end = RunIncrements(Stage::TAE, c_.tip, kVT, F_T_target, StageEnd::C5, StageEnd::C6);
+    if (StopOnFailure(end)) return false;
+    CloseStage(end.end);
+
+    // SC: the shaft contracts at constant rate to its original diameter (C7)
+    c_.tip.F_app = F_T_target;
+    c_.shaft.control = Control::Kinematic;
+    y()[kVS] = -cy_.contraction_velocity;
+    c_.u_S_sc_start = y()[kUS];
+    if (AtExpansionLimit(y()[kUT] / model_.g.R_c, cy_.ER_T_max)) Hold(c_.tip, kVT, kUT);  // TAE ended at C6
+    BeginStage(Stage::SC);
+    if (y()[kUS] <= 0.0) {
+      end = {StageEnd::C7, {}};
+    } else {
+      end = RunStage([&](const std::array<int, kRoots>& found) -> std::optional<StageOutcome> {
+        if (found[kRootGeom]) return StageOutcome{StageEnd::C7, {}};
+        if (found[kRootC2]) HoldTipAtLimit();
+        return std::nullopt;
+      });
+    }
+    if (StopOnFailure(end)) return false;
+    y()[kUS] = 0.0;
+    y()[kVS] = 0.0;
+    c_.shaft.control = Control::Held;
+    c_.sc_done = true;
+    CloseStage(end.end);
+
+    // SR: the shaft is dragged down until it has advanced as far as the tip (C8); C9 fails it
+    c_.QS0 = at_start.Q_S();
+    c_.QS1 = y()[kDTip] >= model_.advance_max * (1.0 - 1e-9) ? at_limit.Q_S()
+                                                            : PenetrationAt(scene_, c_.z_cone0 + y()[kDTip]).Q_S();
+    BeginStage(Stage::SR);
+    end = RunStage([&](const std::array<int, kRoots>& found) -> std::optional<StageOutcome> {
+      if (found[kRootCapacity])
+        return StageOutcome{StageEnd::AnchorSlip,
+                            "the tip anchor's capacity fell below the shaft resistance (C9) in SR of cycle " +
+                                std::to_string(cycle_)};
+      if (found[kRootGeom]) return StageOutcome{StageEnd::C8, {}};
+      if (found[kRootC2]) HoldTipAtLimit();
+      return std::nullopt;
+    });
+    if (StopOnFailure(end)) return false;
+    CloseStage(end.end);
+
+    // TAC: the tip anchor contracts at constant rate to its original size (C10)
+    c_.tip.control = Control::Kinematic;
+    if (!c_.tip.h.unloading) TurnToUnloading(c_.tip, y()[kUT]);
+    y()[kVT] = -cy_.contraction_velocity;
+    BeginStage(Stage::TAC);
+    if (y()[kUT] <= 0.0) {
+      end = {StageEnd::C10, {}};
+    } else {
+      end = RunStage([&](const std::array<int, kRoots>& found) -> std::optional<StageOutcome> {
+        if (found[kRootGeom]) return StageOutcome{StageEnd::C10, {}};
+        return std::nullopt;
+      });
+    }
+    if (StopOnFailure(end)) return false;
+    y()[kUT] = 0.0;
+    y()[kVT] = 0.0;
+    c_.tip.control = Control::Held;
+    CloseStage(end.end);
+    if (recorder_) recorder_(Sample(c_, integ().t(), cycle, y(), integ().works()));
+
+    // the next cycle starts where this one ended
+    double advance = y()[kDShaft];
+    total_advance_ += advance;
+    c_.z_cone0 += y()[kDTip];
+    c_.z_shaft0 += advance;
+    return true;
+  }
+
+  const Scene& scene_;
+  const CycleSpec& cy_;
+  const CycleOptions options_;
+  const CycleRecorder& recorder_;
+  CycleModel model_;
+  Context c_;
+  std::optional<Integrator> integ_;
+  RunSummary out_;
+  PenetrationForces ip_{};
+  double total_advance_ = 0.0;
+  double next_record_ = 0.0;
+  int cycle_ = 1;
+  StageSnapshot stage_start_;
+  ForceIncrements inc_;
+  int increment_ = 0;
+};
+
 }  // namespace
 
+void ValidateCycleOptions(const CycleOptions& o) {
+  auto bad = [](const std::string& field, double v, const std::string& allowed) {
+    throw InputError("solver option " + field + " = " + FormatValue(v) + ": " + allowed);
+  };
+  if (!(o.rtol > 0.0 && o.rtol < 1.0)) bad("rtol", o.rtol, "must be in (0, 1)");
+  if (!(o.atol_length > 0.0) || !std::isfinite(o.atol_length)) bad("atol_length", o.atol_length, "must be > 0 m");
+  if (!(o.atol_velocity > 0.0) || !std::isfinite(o.atol_velocity)) bad("atol_velocity", o.atol_velocity, "must be > 0 m/s");
+  if (o.max_steps < 1) bad("max_steps", double(o.max_steps), "must be >= 1");
+  if (!(o.max_stage_time > 0.0) || !std::isfinite(o.max_stage_time)) bad("max_stage_time", o.max_stage_time, "must be > 0 s");
+  if (!(o.record_interval >= 0.0) || !std::isfinite(o.record_interval))
+    bad("record_interval", o.record_interval, "must be >= 0 s (0: no time series)");
+}
+
 RunSummary RunCycles(const Scene& scene, const CycleOptions& options, const CycleRecorder& recorder) {
-  auto wall_start = std::chrono::steady_clock::now();
-  RunSummary out;
-  out.engine = "rom";
-  out.gravity = scene.gravity;
-  const CycleSpec& cy = scene.cycle;
-
-  Context c;
-  c.scene = &scene;
-  c.g = MakeProbeGeometry(scene.probe);
-  c.rho_b = BulkDensity(scene.soil);
-  c.advance_max = cy.advance_max * scene.probe.cone_diameter;
-  c.shaft.R0 = c.g.R_S;
-  c.tip.R0 = c.g.R_c;
-
-  // initial penetration: forces at the end, Q_S grows with depth so its maximum is at the end
-  PenetrationForces ip = PenetrationAt(scene, scene.ip.depth);
-  out.ip = IpResult{scene.ip.depth, ip.Q_T(), ip.Q_S()};
-  c.z_cone0 = scene.ip.depth;
-  c.z_shaft0 = DepthsClosed(c.g, scene.ip.depth).shaft_bot;
-
-  double total_advance = 0.0;
-  int max_cycles = cy.cycles;
-  try {
-    Integrator integ(&c, options);
-    auto fail = [&](const std::string& status, const std::string& message) {
-      out.status = status;
-      out.message = message;
-    };
-
-    for (int cycle = 1; cycle <= max_cycles && out.status == "ok"; ++cycle) {
-      // the cycle starts closed and at rest at the current depth
-      double* y = integ.y();
-      for (int i = 0; i < kStates; ++i) y[i] = 0.0;
-      c.sc_done = false;
-      c.shaft.h = c.tip.h = Hysteresis{};
-      c.tip.curve.reset();
-      PartDepths dep = DepthsOpen(c.g, c.z_cone0, c.z_shaft0);
-      if (c.z_cone0 + c.advance_max >= scene.chamber.height) {
-        fail("chamber_bottom", "the cone point would pass the chamber bottom in cycle " + std::to_string(cycle));
-        break;
-      }
-      c.shaft.curve.emplace(scene, AnchorKind::Shaft, dep.shaft_top, dep.shaft_bot, c.g.R_S, AnchorTableMax(cy.ER_S_max));
-      SetAnchorDynamics(c.shaft, scene, c.rho_b, c.g.mass_shaft);
-      // l = l_r (p0 / 1 kPa)^n_l at the shaft's mid-depth (1 kPa: the study's shaft stress at ~1 g)
-      double p0_shaft = SoilStateAt(scene.soil, scene.gravity, 0.5 * (dep.shaft_top + dep.shaft_bot)).p0;
-      c.relaxation_length = scene.rom.relaxation_length * std::pow(p0_shaft / 1e3, scene.rom.relaxation_exponent);
-      double F_S0 = c.shaft.curve->Force(0.0);
-      double F_peak = c.shaft.curve->Force(scene.rom.peak_expansion);
-      double F_target = cy.target_fraction * F_peak;
-      // TPO and SR resistances at the ends of their ranges (the IP forces at the first cycle's depth)
-      PenetrationForces at_start = cycle == 1 ? ip : PenetrationAt(scene, c.z_cone0);
-      PenetrationForces at_limit = PenetrationAt(scene, c.z_cone0 + c.advance_max);
-      c.QT0 = at_start.Q_T(), c.QT1 = at_limit.Q_T();
-      c.qc0 = at_start.q_c, c.qc1 = at_limit.q_c;
-      // Q_S,max of the IP at this depth; none when the probe is wished in place (no IP, as the DEM)
-      const bool no_ip = cycle == 1 && scene.dem.probe_install == "wished_in_place";
-      double Q_S_ref = no_ip ? 0.0 : at_start.Q_S();
-      if (cycle == 1) out.F_S_r_peak = F_peak, out.F_S_r_target = F_target;
-
-      double work_at_stage_start = 0.0;
-      double t_stage = integ.t();
-      double u_S_start = 0.0, u_T_start = 0.0;
-      int increment = 0;
-      int increments = cy.increments;
-      double F_inc = 0.0;
-      double F_T_target = 0.0;
-
-      auto works_sum = [&]() {
-        double W = 0.0;
-        for (int i = 0; i < kWorks; ++i) W += integ.works()[i];
-        return W;
-      };
-      auto close_stage = [&](const std::string& end) {
-        const double* yy = integ.y();
-        integ.AddWorks(PathWorksSoFar(c, yy));
-        Forces f = Evaluate(c, yy);
-        StageRecord r;
-        r.stage = c.stage, r.cycle = cycle, r.end = end;
-        r.t_start = t_stage, r.t_end = integ.t();
-        r.ER_S_end = yy[kUS] / c.g.R_S, r.ER_T_end = yy[kUT] / c.g.R_c;
-        r.tip_advance = yy[kDTip], r.shaft_advance = yy[kDShaft];
-        r.F_S_r_end = f.F_S, r.F_Tcyl_r_end = f.F_T;
-        r.Q_T_end = c.stage == Stage::TPO ? f.Q_T : 0.0;
-        double dt = r.t_end - r.t_start;
-        r.v_S_r_mean = dt > 0 ? std::abs(yy[kUS] - u_S_start) / dt : 0.0;
-        r.v_T_r_mean = dt > 0 ? std::abs(yy[kUT] - u_T_start) / dt : 0.0;
-        double W = works_sum();
-        r.work = W - work_at_stage_start;
-        out.stages.push_back(r);
-        work_at_stage_start = W;
-        t_stage = integ.t();
-        u_S_start = yy[kUS], u_T_start = yy[kUT];
-      };
-      auto turn_to_unloading = [&](Anchor& a, double u) {
-        double relax = &a == &c.shaft ? ShaftRelaxation(c, integ.y()[kDTip]) : TipRelaxation(c, integ.y()[kUS]);
-        a.h.F_turn = SoilForce(a, u, relax);
-        a.h.u_turn = u;
-        a.h.unloading = true;
-      };
-      // a force-controlled wall whose soil pushes harder than the actuator moves inwards from rest:
-      // it starts on the elastic unloading branch (the v = 0 root cannot fire at the restart itself)
-      auto settle_direction = [&](Anchor& a, double u, double v) {
-        if (a.control != Control::Force || a.h.unloading || v > 0.0) return;
-        double relax = &a == &c.shaft ? ShaftRelaxation(c, integ.y()[kDTip]) : TipRelaxation(c, integ.y()[kUS]);
-        if (a.F_app < SoilForce(a, u, relax)) turn_to_unloading(a, u);
-      };
-      auto begin_stage = [&](Stage s) {
-        c.stage = s;
-        settle_direction(c.shaft, integ.y()[kUS], integ.y()[kVS]);
-        settle_direction(c.tip, integ.y()[kUT], integ.y()[kVT]);
-        integ.Restart();
-      };
-
-      auto hold_tip_at_limit = [&]() {
-        c.tip.control = Control::Held;
-        integ.y()[kVT] = 0.0;
-        if (!c.tip.h.unloading) turn_to_unloading(c.tip, integ.y()[kUT]);
-        integ.Restart();
-      };
-      // runs the current stage until one of its end events; returns the criterion or a failure word
-      double next_record = integ.t();
-      auto run_stage = [&](const std::function<std::optional<std::string>(const std::array<int, kRoots>&)>& on_root)
-          -> std::string {
-        double t_limit = integ.t() + options.max_stage_time;
-        while (true) {
-          double t_out = t_limit;
-          if (recorder && options.record_interval > 0.0) {
-            if (next_record <= integ.t()) {
-              recorder(Sample(c, integ.t(), cycle, integ.y(), integ.works()));
-              next_record = integ.t() + options.record_interval;
-            }
-            t_out = std::min(t_limit, next_record);
-          }
-          std::array<int, kRoots> found{};
-          int flag = integ.Advance(t_out, found);
-          if (flag < 0)
-            return "solver_failure: " + integ.FlagName(flag) + " in " + StageName(c.stage) + " of cycle " +
-                   std::to_string(cycle) + " at t = " + FormatValue(integ.t()) + " s (" + integ.last_error() + ")";
-          if (flag == CV_ROOT_RETURN) {
-            // hysteresis switches first: they change the force law, not the stage
-            double* yy = integ.y();
-            bool restart = false;
-            if (found[kRootShaftMode]) {
-              if (c.shaft.h.unloading) c.shaft.h.unloading = false;
-              else turn_to_unloading(c.shaft, yy[kUS]);
-              restart = true;
-            }
-            if (found[kRootTipMode]) {
-              if (c.tip.h.unloading) c.tip.h.unloading = false;
-              else turn_to_unloading(c.tip, yy[kUT]);
-              restart = true;
-            }
-            if (auto end = on_root(found)) return *end;
-            if (restart) integ.Restart();
-            continue;
-          }
-          if (integ.t() >= t_limit - 1e-12)
-            return std::string("timeout: ") + StageName(c.stage) + " of cycle " + std::to_string(cycle) +
-                   " did not end within " + FormatValue(options.max_stage_time) + " s";
-        }
-      };
-      auto is_failure = [](const std::string& end) { return end.rfind("C", 0) != 0; };
-      auto stop_on_failure = [&](const std::string& end) {
-        if (!is_failure(end)) return false;
-        auto colon = end.find(':');
-        fail(end.substr(0, colon), colon == std::string::npos ? end : end.substr(colon + 2));
-        close_stage(end.substr(0, colon));
-        return true;
-      };
-      // an increment ends when the velocity falls below settle_velocity after its peak
-      auto increment_root = [&](const std::array<int, kRoots>& found, double v, const char* done,
-                                Anchor& a) -> std::optional<std::string> {
-        bool settled = found[kRootSettle] || (found[kRootPeak] && v < cy.settle_velocity);
-        if (!settled) return std::nullopt;
-        if (increment >= increments) return std::string(done);
-        ++increment;
-        a.F_app += F_inc;
-        integ.Restart();
-        return std::nullopt;
-      };
-
-      // ---- SE: force-controlled shaft expansion in increments to the target (C1) or C2
-      c.shaft.control = Control::Force;
-      c.tip.control = Control::Held;
-      increment = 1;
-      F_inc = (F_target - F_S0) / increments;
-      c.shaft.F_app = F_S0 + F_inc;
-      begin_stage(Stage::SE);
-      std::string end;
-      if (F_target <= F_S0) {
-        end = "C1";  // the soil already presses with the target force
-      } else {
-        end = run_stage([&](const std::array<int, kRoots>& found) -> std::optional<std::string> {
-          if (found[kRootC2]) return std::string("C2");
-          return increment_root(found, integ.y()[kVS], "C1", c.shaft);
-        });
-      }
-      if (stop_on_failure(end)) break;
-      close_stage(end);
-
-      // ---- TPO: tip pushed at v_p with oscillation; the shaft holds F_target (C2, C3, C4)
-      c.shaft.F_app = F_target;
-      begin_stage(Stage::TPO);
-      end = run_stage([&](const std::array<int, kRoots>& found) -> std::optional<std::string> {
-        if (found[kRootC2]) return std::string("C2");
-        if (found[kRootGeom]) return std::string("C4");
-        if (found[kRootCapacity]) return std::string("C3");
-        return std::nullopt;
-      });
-      if (stop_on_failure(end)) break;
-      double Q_T_end = QT(c, integ.y()[kDTip]);
-      close_stage(end);
-      if (integ.y()[kDTip] < 1e-3 * scene.probe.cone_diameter) {
-        fail("no_advance", "the shaft anchor could not push the tip (C3 at the start of TPO) in cycle " +
-                               std::to_string(cycle));
-        break;
-      }
-
-      // ---- TAE: the shaft is held; the tip anchor expands in increments to (Q_S + Q_T) / mu
-      c.shaft.control = Control::Held;
-      integ.y()[kVS] = 0.0;
-      if (!c.shaft.h.unloading) turn_to_unloading(c.shaft, integ.y()[kUS]);  // held: the force stays
-      PartDepths now = DepthsOpen(c.g, c.z_cone0 + integ.y()[kDTip], c.z_shaft0);
-      c.tip.curve.emplace(scene, AnchorKind::Tip, now.tip_top, now.tip_bot, c.g.R_c, AnchorTableMax(cy.ER_T_max));
-      SetAnchorDynamics(c.tip, scene, c.rho_b, scene.probe.density * M_PI * c.g.R_c * c.g.R_c * c.g.h_T);
-      F_T_target = (Q_S_ref + Q_T_end) / scene.soil.friction;
-      if (cycle == 1) out.F_Tcyl_r_target = F_T_target;
-      double F_T0 = c.tip.curve->Force(0.0);
-      c.tip.control = Control::Force;
-      increment = 1;
-      F_inc = (F_T_target - F_T0) / increments;
-      c.tip.F_app = F_T0 + F_inc;
-      begin_stage(Stage::TAE);
-      if (F_T_target <= F_T0) {
-        end = "C5";
-      } else {
-        end = run_stage([&](const std::array<int, kRoots>& found) -> std::optional<std::string> {
-          if (found[kRootGeom]) return std::string("C6");
-          return increment_root(found, integ.y()[kVT], "C5", c.tip);
-        });
-      }
-      if (stop_on_failure(end)) break;
-      close_stage(end);
-
-      // ---- SC: the shaft contracts at constant rate to its original diameter (C7)
-      c.tip.F_app = F_T_target;
-      c.shaft.control = Control::Kinematic;
-      integ.y()[kVS] = -cy.contraction_velocity;
-      c.u_S_sc_start = integ.y()[kUS];
-      bool tip_at_limit = integ.y()[kUT] / c.g.R_c >= cy.ER_T_max * (1.0 - 1e-9);
-      if (tip_at_limit) {  // TAE ended at C6: the anchor stays at its device limit
-        c.tip.control = Control::Held;
-        integ.y()[kVT] = 0.0;
-        if (!c.tip.h.unloading) turn_to_unloading(c.tip, integ.y()[kUT]);
-      }
-      begin_stage(Stage::SC);
-      if (integ.y()[kUS] <= 0.0) {
-        end = "C7";
-      } else {
-        end = run_stage([&](const std::array<int, kRoots>& found) -> std::optional<std::string> {
-          if (found[kRootGeom]) return std::string("C7");
-          if (found[kRootC2]) hold_tip_at_limit();
-          return std::nullopt;
-        });
-      }
-      if (stop_on_failure(end)) break;
-      integ.y()[kUS] = 0.0, integ.y()[kVS] = 0.0;
-      c.shaft.control = Control::Held;
-      c.sc_done = true;
-      close_stage(end);
-
-      // ---- SR: the shaft is dragged down until it has advanced as far as the tip (C8); C9 fails it
-      c.QS0 = at_start.Q_S();
-      c.QS1 = integ.y()[kDTip] >= c.advance_max * (1.0 - 1e-9) ? at_limit.Q_S()
-                                                               : PenetrationAt(scene, c.z_cone0 + integ.y()[kDTip]).Q_S();
-      begin_stage(Stage::SR);
-      end = run_stage([&](const std::array<int, kRoots>& found) -> std::optional<std::string> {
-        if (found[kRootCapacity])
-          return std::string("anchor_slip: the tip anchor's capacity fell below the shaft resistance (C9) in SR of cycle ") +
-                 std::to_string(cycle);
-        if (found[kRootGeom]) return std::string("C8");
-        if (found[kRootC2]) hold_tip_at_limit();
-        return std::nullopt;
-      });
-      if (stop_on_failure(end)) break;
-      close_stage(end);
-
-      // ---- TAC: the tip anchor contracts at constant rate to its original size (C10)
-      c.tip.control = Control::Kinematic;
-      if (!c.tip.h.unloading) turn_to_unloading(c.tip, integ.y()[kUT]);
-      integ.y()[kVT] = -cy.contraction_velocity;
-      begin_stage(Stage::TAC);
-      if (integ.y()[kUT] <= 0.0) {
-        end = "C10";
-      } else {
-        end = run_stage([&](const std::array<int, kRoots>& found) -> std::optional<std::string> {
-          if (found[kRootGeom]) return std::string("C10");
-          return std::nullopt;
-        });
-      }
-      if (stop_on_failure(end)) break;
-      integ.y()[kUT] = 0.0, integ.y()[kVT] = 0.0;
-      c.tip.control = Control::Held;
-      close_stage(end);
-      if (recorder) recorder(Sample(c, integ.t(), cycle, integ.y(), integ.works()));
-
-      // the next cycle starts where this one ended
-      double advance = integ.y()[kDShaft];
-      total_advance += advance;
-      c.z_cone0 += integ.y()[kDTip];
-      c.z_shaft0 += advance;
-      out.cycles_completed = cycle;
-      if (cy.target_depth > 0.0 && c.z_cone0 >= cy.target_depth) break;
-      if (cy.target_depth > 0.0 && cycle == max_cycles)
-        fail("target_not_reached", "cycle.target_depth not reached within cycle.cycles = " + std::to_string(max_cycles));
-    }
-    out.solver = integ.Stats();
-    const double* w = integ.works();
-    out.work = Works{w[kWSE], w[kWTP], w[kWTO], w[kWTAE], w[kWSC], w[kWSR], w[kWTAC]};
-  } catch (const NumericalError& e) {
-    out.status = "solver_failure";
-    out.message = e.what();
-  } catch (const InputError& e) {
-    // a parameter combination outside a sub-model's validity (e.g. soil too soft for the cavity
-    // solution's small elastic strains at this stress): a named status, not a crash
-    out.status = "invalid_input";
-    out.message = e.what();
-  }
-  out.depth_reached = c.z_cone0;
-  out.advance_per_cycle = out.cycles_completed > 0 ? total_advance / out.cycles_completed : 0.0;
-  out.energy_per_m = total_advance > 0.0 ? out.work.total() / total_advance : 0.0;
-  out.solver.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return out;
+  ValidateCycleOptions(options);
+  return CycleRun(scene, options, recorder).Run();
 }
 
 }  // namespace burrow::rom

@@ -10,8 +10,10 @@
 // Each stage (and each force increment) is a mode; the criteria C1-C10, the increment settling
 // (v < settle_velocity after the velocity peak) and the loading/unloading switches are root
 // functions; the integrator restarts at every mode change: BDF (CVODES) for the long, stiff stages
-// TPO and SR, explicit Runge-Kutta (ARKODE ERKStep, Dormand-Prince 5(4)) for the short ones where
-// the force-controlled walls are not stiff (cycle.cpp, ChooseMethod; docs/model.md, sec. 4).
+// TPO and SR, explicit Runge-Kutta (ARKODE ERKStep, Cash-Karp 5(4)) for the short ones where the
+// force-controlled walls are not stiff (cycle.cpp, ChooseMethod; docs/model.md, sec. 4). The stage
+// rules (targets, increments, limits, records, works) are those of common/cycle_rules.h, shared
+// with the DEM.
 #pragma once
 
 #include <functional>
@@ -27,7 +29,7 @@ struct CycleOptions {
   /// [m/s] absolute tolerance on velocities: 0.1 % of the 1e-3 m/s settling velocity (1e-8 costs
   /// 25 % more steps for a 1e-5 relative change of W_tot; bench/results/rom_bench.txt)
   double atol_velocity = 1e-6;
-  /// explicit Runge-Kutta for the non-stiff stages (false: BDF throughout, the former solver)
+  /// explicit Runge-Kutta for the non-stiff stages (false: BDF throughout)
   bool allow_explicit = true;
   long max_steps = 200000;       ///< [-] integrator steps per stage before giving up
   double max_stage_time = 60.0;  ///< [s] simulated time per stage before giving up ("timeout")
@@ -50,8 +52,13 @@ struct CycleSample {
 
 using CycleRecorder = std::function<void(const CycleSample&)>;
 
+/// Throws InputError naming the field, its value and the allowed range when an option is out of
+/// range (RunCycles checks before any work).
+void ValidateCycleOptions(const CycleOptions& options);
+
 /// Runs the initial penetration and scene.cycle.cycles cycles (or until cycle.target_depth).
-/// Never throws for numerical trouble: the summary's status and message say where and why.
+/// Never throws for numerical trouble: the summary's status and message say where and why. Throws
+/// InputError for invalid options.
 RunSummary RunCycles(const Scene& scene, const CycleOptions& options = {}, const CycleRecorder& recorder = {});
 
 }  // namespace burrow::rom

@@ -179,7 +179,7 @@ std::vector<std::string> SweepOutputs(const RunSummary& r) {
   const StageRecord* se = r.stages.size() > 0 ? &r.stages[0] : nullptr;
   const StageRecord* tpo = r.stages.size() > 1 ? &r.stages[1] : nullptr;
   double W = r.work.total();
-  return {f(r.F_S_r_target), f(r.F_Tcyl_r_target), se ? f(se->ER_S_end) : "", tpo ? tpo->end : "",
+  return {f(r.F_S_r_target), f(r.F_Tcyl_r_target), se ? f(se->ER_S_end) : "", tpo ? StageEndName(tpo->end) : "",
           tpo ? f(tpo->tip_advance) : "", tpo ? f(tpo->ER_S_end) : "", f(W), W > 0 ? f(r.work.W_TO / W) : "",
           W > 0 ? f(r.work.W_SE / W) : "", f(r.advance_per_cycle), f(r.energy_per_m), f(r.depth_reached),
           std::to_string(r.cycles_completed), f(r.solver.wall_time_s)};

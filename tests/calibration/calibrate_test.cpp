@@ -23,7 +23,7 @@ Dataset Synthetic(const Scene& truth, const std::vector<double>& gravities, cons
     Scene s = truth;
     s.gravity = GravityFromN(N);
     RunSummary r = rom::RunCycles(s);
-    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(r.status, RunStatus::Ok) << r.message;
     for (const auto& q : quantities) {
       Observation o;
       o.id = q + "@" + std::to_string(N);

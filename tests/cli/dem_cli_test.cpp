@@ -160,7 +160,7 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   const fs::path scene = dir / "tiny.toml", cache = dir / "cache", out = dir / "out";
   std::ofstream(scene) << kTinyProbeScene;
   auto r = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
-                  " --threads 1 --no-plots --stage cycle --set dem.probe_install=wished_in_place"
+                  " --threads 1 --no-plots --stage cycle --set ip.install=wished_in_place"
                   " --set cycle.advance_max=0.3 --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(std::ifstream(out / "summary.json"));
@@ -205,7 +205,7 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   // again: the installed state comes from the cache and the cycle is the same, bit for bit
   const fs::path out2 = dir / "out2";
   auto r2 = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
-                   " --threads 1 --no-plots --stage cycle --set dem.probe_install=wished_in_place"
+                   " --threads 1 --no-plots --stage cycle --set ip.install=wished_in_place"
                    " --set cycle.advance_max=0.3 --out " + out2.string());
   ASSERT_EQ(r2.status, 0) << r2.err;
   EXPECT_NE(r2.err.find("installed state loaded from the cache"), std::string::npos) << r2.err;
@@ -218,7 +218,7 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   // --stage se: the shaft expansion at depth only (peak test, then SE), the same SE as the cycle's
   const fs::path out3 = dir / "out3";
   auto r3 = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
-                   " --threads 1 --no-plots --stage se --set dem.probe_install=wished_in_place"
+                   " --threads 1 --no-plots --stage se --set ip.install=wished_in_place"
                    " --set cycle.advance_max=0.3 --out " + out3.string());
   ASSERT_EQ(r3.status, 0) << r3.err;
   auto j3 = nlohmann::json::parse(std::ifstream(out3 / "summary.json"));

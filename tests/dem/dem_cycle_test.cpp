@@ -45,7 +45,7 @@ DemCycleSetup ScriptedSetup() {
 
 struct ScriptRun {
   std::vector<StageRecord> stages;
-  std::string status;
+  RunStatus status = RunStatus::Ok;
   Works works;
   double tip_advance = 0.0, shaft_advance = 0.0, F_S_target = 0.0, F_T_target = 0.0;
   long steps = 0;
@@ -87,7 +87,7 @@ ScriptRun RunScript(const DemCycleSetup& setup, const Script& sc, double dt = 1e
 
 std::string Ends(const ScriptRun& r) {
   std::string s;
-  for (const auto& st : r.stages) s += std::string(StageName(st.stage)) + ":" + st.end + " ";
+  for (const auto& st : r.stages) s += std::string(StageName(st.stage)) + ":" + StageEndName(st.end) + " ";
   return s;
 }
 
@@ -95,7 +95,7 @@ TEST(DemCycleMachine, WholeCycleEndsOnTheScriptedCriteria) {
   DemCycleSetup setup = ScriptedSetup();
   Script sc;
   ScriptRun r = RunScript(setup, sc);
-  ASSERT_EQ(r.status, "ok") << Ends(r);
+  ASSERT_EQ(r.status, RunStatus::Ok) << Ends(r);
   ASSERT_EQ(r.stages.size(), 6u) << Ends(r);
   EXPECT_EQ(Ends(r), "SE:C1 TPO:C4 TAE:C5 SC:C7 SR:C8 TAC:C10 ");
   // SE reaches the target 0.8 x 20 N within the settling tolerance (v < 1 mm/s: F within c v + k dt v)
@@ -134,9 +134,9 @@ TEST(DemCycleMachine, TipResistanceBeyondTheShaftAnchorEndsTpoOnC3) {
   sc.dQT_dz = 300.0;  // mu_p F_S = 0.35 x 16 = 5.6 N is reached at 18.7 mm
   ScriptRun r = RunScript(setup, sc);
   ASSERT_GE(r.stages.size(), 2u) << Ends(r);
-  EXPECT_EQ(r.stages[1].end, "C3") << Ends(r);
+  EXPECT_EQ(r.stages[1].end, StageEnd::C3) << Ends(r);
   EXPECT_NEAR(r.stages[1].tip_advance, 0.35 * r.stages[1].F_S_r_end / 300.0, 2e-4);
-  EXPECT_EQ(r.status, "ok") << Ends(r);
+  EXPECT_EQ(r.status, RunStatus::Ok) << Ends(r);
 }
 
 TEST(DemCycleMachine, SoftShaftSoilEndsSeOnC2AndTheTipCannotAdvance) {
@@ -145,9 +145,9 @@ TEST(DemCycleMachine, SoftShaftSoilEndsSeOnC2AndTheTipCannotAdvance) {
   sc.k_S = 200.0;  // 16 N would need u = 70 mm: ER 3.7 > 0.5
   ScriptRun r = RunScript(setup, sc);
   ASSERT_GE(r.stages.size(), 1u);
-  EXPECT_EQ(r.stages[0].end, "C2") << Ends(r);
+  EXPECT_EQ(r.stages[0].end, StageEnd::C2) << Ends(r);
   EXPECT_GT(r.stages[0].ER_S_end, 0.5);
-  EXPECT_EQ(r.status, "no_advance") << Ends(r);
+  EXPECT_EQ(r.status, RunStatus::NoAdvance) << Ends(r);
 }
 
 TEST(DemCycleMachine, SoftTipSoilEndsTaeOnC6AndTheAnchorStaysAtItsLimit) {
@@ -157,7 +157,7 @@ TEST(DemCycleMachine, SoftTipSoilEndsTaeOnC6AndTheAnchorStaysAtItsLimit) {
   sc.Q_S = 0.1;  // below mu F_Tcyl,r = 0.275 x 1.18 N of the soft anchor at its limit (else C9)
   ScriptRun r = RunScript(setup, sc);
   ASSERT_EQ(r.stages.size(), 6u) << Ends(r);
-  EXPECT_EQ(r.stages[2].end, "C6") << Ends(r);
+  EXPECT_EQ(r.stages[2].end, StageEnd::C6) << Ends(r);
   EXPECT_NEAR(r.stages[3].ER_T_end, r.stages[2].ER_T_end, 1e-9);  // held at the limit through SC
 }
 
@@ -167,8 +167,8 @@ TEST(DemCycleMachine, ShaftResistanceAboveTheTipAnchorIsAnAnchorSlip) {
   sc.Q_S = 100.0;
   ScriptRun r = RunScript(setup, sc);
   ASSERT_EQ(r.stages.size(), 5u) << Ends(r);
-  EXPECT_EQ(r.stages[4].end, "anchor_slip");
-  EXPECT_EQ(r.status, "anchor_slip");
+  EXPECT_EQ(r.stages[4].end, StageEnd::AnchorSlip);
+  EXPECT_EQ(r.status, RunStatus::AnchorSlip);
 }
 
 TEST(DemCycleMachine, AStageThatCannotEndTimesOut) {
@@ -177,7 +177,7 @@ TEST(DemCycleMachine, AStageThatCannotEndTimesOut) {
   setup.max_stage_time = 0.5;
   Script sc;
   ScriptRun r = RunScript(setup, sc);
-  EXPECT_EQ(r.status, "timeout");
+  EXPECT_EQ(r.status, RunStatus::Timeout);
 }
 
 TEST(DemCycleMachine, RejectsAMissingPeakForce) {
@@ -225,7 +225,7 @@ TEST(DemScenes, FullSizeSceneHasTheStudysParticleCountAndTheCompactOneIsSmall) {
   LoadedScene compact = LoadScene(dir + "dem_cycle.toml");
   BedSetup small = MakeBedSetup(compact.scene);
   EXPECT_LT(small.total_particles(), 12000);
-  EXPECT_EQ(compact.scene.dem.probe_install, "wished_in_place");
+  EXPECT_EQ(compact.scene.ip.install, "wished_in_place");
   // the whole probe is embedded at ip.depth and the cone stays above the floor after its advance
   const ProbeDimensions d = DimensionsOf(compact.scene.probe);
   const double length = d.shaft_length + d.neck_length + d.tip_length + ConeHeight(d);

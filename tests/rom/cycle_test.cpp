@@ -27,13 +27,13 @@ TEST(Cycle, CompletesAtTheStudysGravities) {
     Scene s = DefaultScene();
     s.gravity = GravityFromN(N);
     RunSummary r = RunCycles(s);
-    ASSERT_EQ(r.status, "ok") << "N = " << N << ": " << r.message;
+    ASSERT_EQ(r.status, RunStatus::Ok) << "N = " << N << ": " << r.message;
     ASSERT_EQ(r.stages.size(), 6u);
     ExpectFinite(r);
     const std::set<std::string> ends[6] = {{"C1", "C2"}, {"C2", "C3", "C4"}, {"C5", "C6"}, {"C7"}, {"C8"}, {"C10"}};
     for (int i = 0; i < 6; ++i) {
       EXPECT_EQ(static_cast<int>(r.stages[i].stage), i);
-      EXPECT_TRUE(ends[i].count(r.stages[i].end)) << StageName(r.stages[i].stage) << " ended " << r.stages[i].end;
+      EXPECT_TRUE(ends[i].count(StageEndName(r.stages[i].end))) << StageName(r.stages[i].stage) << " ended " << r.stages[i].end;
       EXPECT_GE(r.stages[i].t_end, r.stages[i].t_start);
       EXPECT_GE(r.stages[i].work, 0.0);
     }
@@ -61,7 +61,7 @@ TEST(Cycle, Table2ScalingIsExactForAScaleInvariantScene) {
   CycleOptions oa;
   oa.rtol = 1e-8;
   RunSummary ra = RunCycles(a, oa);
-  ASSERT_EQ(ra.status, "ok") << ra.message;
+  ASSERT_EQ(ra.status, RunStatus::Ok) << ra.message;
   for (double N : {0.25, 9.0}) {
     Scene b = a;
     b.gravity = GravityFromN(N);
@@ -74,7 +74,7 @@ TEST(Cycle, Table2ScalingIsExactForAScaleInvariantScene) {
     CycleOptions ob = oa;
     ob.atol_velocity *= sv;
     RunSummary rb = RunCycles(b, ob);
-    ASSERT_EQ(rb.status, "ok") << rb.message;
+    ASSERT_EQ(rb.status, RunStatus::Ok) << rb.message;
     EXPECT_NEAR(rb.F_S_r_target / ra.F_S_r_target, N, 1e-6 * N);
     EXPECT_NEAR(rb.F_Tcyl_r_target / ra.F_Tcyl_r_target, N, 1e-6 * N);
     EXPECT_NEAR(rb.work.total() / ra.work.total(), N, 2e-3 * N);
@@ -93,7 +93,7 @@ TEST(Cycle, MultipleCyclesToATargetDepth) {
   s.cycle.cycles = 50;
   s.cycle.target_depth = s.ip.depth + 0.05;
   RunSummary r = RunCycles(s);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
   EXPECT_GE(r.depth_reached, s.cycle.target_depth);
   EXPECT_GT(r.cycles_completed, 1);
   EXPECT_EQ(r.stages.size(), 6u * r.cycles_completed);
@@ -122,11 +122,11 @@ TEST(Cycle, StressTestNeverReturnsNaNOrHangs) {
     s.probe.shaft_diameter = 0.02 + 0.06 * u(rng);
     s.probe.cone_diameter = s.probe.shaft_diameter * (0.7 + 0.3 * u(rng));
     RunSummary r = RunCycles(s);
-    EXPECT_TRUE(known.count(r.status)) << r.status;
+    EXPECT_TRUE(known.count(RunStatusName(r.status))) << r.status;
     ExpectFinite(r);
     EXPECT_LT(r.solver.wall_time_s, 5.0);
-    if (r.status != "ok") EXPECT_FALSE(r.message.empty()) << r.status;
-    ok += r.status == "ok";
+    if (r.status != RunStatus::Ok) EXPECT_FALSE(r.message.empty()) << r.status;
+    ok += r.status == RunStatus::Ok;
   }
   EXPECT_GT(ok, 10);  // most of the space burrows
 }
@@ -137,8 +137,8 @@ TEST(Cycle, TightAndLooseTolerancesAgree) {
   tight.rtol = 1e-9;
   loose.rtol = 1e-4;
   RunSummary a = RunCycles(s, tight), b = RunCycles(s, loose);
-  ASSERT_EQ(a.status, "ok");
-  ASSERT_EQ(b.status, "ok");
+  ASSERT_EQ(a.status, RunStatus::Ok);
+  ASSERT_EQ(b.status, RunStatus::Ok);
   EXPECT_NEAR(b.work.total() / a.work.total(), 1.0, 0.02);
   EXPECT_NEAR(b.advance_per_cycle / a.advance_per_cycle, 1.0, 0.02);
 }
@@ -156,8 +156,8 @@ TEST(Cycle, DefaultTolerancesMatchATightSolutionStageByStage) {
     CycleOptions tight;
     tight.rtol = 1e-11, tight.atol_length = 1e-14, tight.atol_velocity = 1e-10;
     RunSummary a = RunCycles(s, tight), b = RunCycles(s);
-    ASSERT_EQ(a.status, "ok") << a.message;
-    ASSERT_EQ(b.status, "ok") << b.message;
+    ASSERT_EQ(a.status, RunStatus::Ok) << a.message;
+    ASSERT_EQ(b.status, RunStatus::Ok) << b.message;
     ASSERT_EQ(a.stages.size(), b.stages.size());
     const double T = a.stages.back().t_end, F = a.F_S_r_peak, W = a.work.total(), d = s.probe.cone_diameter;
     double worst = 0.0;

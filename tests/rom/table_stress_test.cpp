@@ -83,13 +83,13 @@ TEST(TableStress, RandomScenesAcrossTheBoundsNeverGiveNaNOrHang) {
     }
     RunSummary r = RunCycles(s);
     ++ran;
-    ++statuses[r.status];
-    EXPECT_TRUE(known.count(r.status)) << r.status << " at " << what;
+    ++statuses[RunStatusName(r.status)];
+    EXPECT_TRUE(known.count(RunStatusName(r.status))) << r.status << " at " << what;
     EXPECT_TRUE(Finite(r)) << "non-finite output at " << what;
-    if (r.status != "ok") EXPECT_FALSE(r.message.empty()) << r.status << " without a message at " << what;
+    if (r.status != RunStatus::Ok) EXPECT_FALSE(r.message.empty()) << r.status << " without a message at " << what;
     EXPECT_LT(r.solver.wall_time_s, 10.0) << what;
     slowest = std::max(slowest, r.solver.wall_time_s);
-    ok += r.status == "ok";
+    ok += r.status == RunStatus::Ok;
   }
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("[ table stress ] %d points: %d rejected by ValidateScene, %d run (%d ok), slowest %.3f s, %.1f s in all\n",
