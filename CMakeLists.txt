@@ -28,6 +28,7 @@ include(BurrowHelpers)
 add_subdirectory(src)
 add_subdirectory(dem_reference)
 add_subdirectory(calibration)
+add_subdirectory(src/study)
 add_subdirectory(src/cli)
 
 if(BURROW_BUILD_TESTS)

@@ -1,7 +1,6 @@
 # the command-line tool
 add_executable(burrow
   main.cpp
-  bench_dem.cpp
   cmd_bench.cpp
   cmd_calibrate.cpp
   cmd_dataset.cpp
@@ -17,5 +16,5 @@ add_executable(burrow
   cmd_sweep.cpp
   plot.cpp
 )
-target_link_libraries(burrow PRIVATE OpenMP::OpenMP_CXX burrow::rom burrow::calibration burrow::dem burrow::common CLI11::CLI11)
+target_link_libraries(burrow PRIVATE OpenMP::OpenMP_CXX burrow::rom burrow::study burrow::calibration burrow::dem burrow::common CLI11::CLI11)
 target_compile_definitions(burrow PRIVATE BURROW_VERSION="${PROJECT_VERSION}")

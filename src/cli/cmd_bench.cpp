@@ -4,30 +4,44 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <sstream>
 
-#include "cli/bench_dem.h"
+#include "calibration/quantities.h"
 #include "cli/commands.h"
 #include "cli/plot.h"
 #include "common/error.h"
 #include "common/output.h"
 #include "common/scene.h"
 #include "rom/cycle.h"
+#include "study/rom_vs_dem.h"
 
 namespace burrow::cli {
 namespace {
 
-struct Quantities {
-  double W_tot, advance, ER_S_SE, v_SE, v_TPO, F_T_target;
-};
-
-// (F_S,r,target comes from the anchor curve alone; F_Tcyl,r,target = (Q_S + Q_T,end) / mu carries
-// the tip advance of TPO)
-Quantities Extract(const RunSummary& r) {
-  Quantities q{r.work.total(), r.advance_per_cycle, 0, 0, 0, r.F_Tcyl_r_target};
-  if (r.stages.size() >= 2) q.ER_S_SE = r.stages[0].ER_S_end, q.v_SE = r.stages[0].v_S_r_mean, q.v_TPO = r.stages[1].v_S_r_mean;
+// the errors of the tolerance study, in this order (F_S,r,target comes from the anchor curve alone;
+// F_Tcyl,r,target = (Q_S + Q_T,end) / mu carries the tip advance of TPO)
+const std::vector<std::string>& ToleranceQuantities() {
+  static const std::vector<std::string> q = {"W_tot",          "advance_per_cycle", "ER_S_after_SE",
+                                             "v_S_r_mean_SE", "v_S_r_mean_TPO",   "F_Tcyl_r_target"};
   return q;
+}
+
+// the run's value of each ToleranceQuantities() entry; NaN where the run does not have it
+std::vector<double> Extract(const RunSummary& r) {
+  std::vector<double> v;
+  for (const auto& name : ToleranceQuantities())
+    v.push_back(calibration::ObservableNamed(name).Value(r).value_or(std::numeric_limits<double>::quiet_NaN()));
+  return v;
+}
+
+void WriteWorkPrecision(const std::string& dir, const study::WorkPrecision& wp, const std::string& reference) {
+  EnsureDirectory(dir);
+  for (const auto& f : study::WorkPrecisionFiles(wp)) WriteFileAtomic(dir + "/" + f.name, f.content);
+  std::string why;
+  if (!Plot(dir, study::WorkPrecisionFigure(reference), &why))
+    std::fprintf(stderr, "burrow: warning: figure skipped: %s\n", why.c_str());
 }
 
 double Rel(double a, double ref) { return std::abs(a - ref) / std::max(std::abs(ref), 1e-300); }
@@ -75,13 +89,13 @@ void AddBenchCommand(CLI::App& app) {
       if (a->reference.empty()) throw InputError("--variant needs --reference DIR (the DEM run errors are taken against)");
       if (!a->params.empty() || !a->sets.empty())
         throw InputError("--reference: --params and --set do not apply (the ROM runs the reference's scene; use --variant)");
-      WorkPrecision wp = WorkPrecisionAcrossEngines(a->reference, a->against_dem, a->variants, a->repeats);
+      study::WorkPrecision wp = study::WorkPrecisionAcrossEngines(a->reference, a->against_dem, a->variants, a->repeats);
       std::printf("Work-precision across engines\n%s", wp.markdown.c_str());
       if (!a->out.empty()) WriteWorkPrecision(a->out, wp, a->reference);
       return;
     }
     if (!a->against_dem.empty()) {
-      DemComparison c = CompareWithDem(a->against_dem, a->params, a->sets, a->repeats);
+      study::DemComparison c = study::CompareWithDem(a->against_dem, a->params, a->sets, a->repeats);
       std::printf("ROM against DEM (ROM error = (ROM - DEM) / |DEM|)\n%s", c.markdown.c_str());
       if (!a->out.empty()) {
         EnsureDirectory(a->out);
@@ -100,12 +114,12 @@ void AddBenchCommand(CLI::App& app) {
     RunSummary ref_run = rom::RunCycles(l.scene, ref_opt);
     if (ref_run.status != "ok")
       throw InputError("bench: the reference run (rtol 1e-11) did not complete: " + ref_run.status + " " + ref_run.message);
-    Quantities ref = Extract(ref_run);
+    const std::vector<double> ref = Extract(ref_run);
     std::ostringstream csv;
     csv << "rtol,median_ms,steps,rhs_evals,err_W_tot,err_advance,err_ER_S_SE,err_v_SE,err_v_TPO,err_F_T_target,"
            "max_err\n";
     std::printf("scene %s at N = %g; reference rtol = 1e-11, atol 1e-14 m, 1e-10 m/s (W_tot %.6g J, advance %.6g m)\n",
-                l.path.c_str(), l.scene.gravity.N, ref.W_tot, ref.advance);
+                l.path.c_str(), l.scene.gravity.N, ref[0], ref[1]);
     std::printf("%8s %10s %7s %10s %10s %10s %10s %10s %10s\n", "rtol", "median[ms]", "steps", "err W_tot", "err adv",
                 "err ER_S", "err v_SE", "err v_TPO", "err F_T,tg");
     for (double rtol : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9}) {
@@ -120,10 +134,13 @@ void AddBenchCommand(CLI::App& app) {
       }
       std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
       double med = times[times.size() / 2] * 1e3;
-      Quantities q = Extract(r);
-      double e[6] = {Rel(q.W_tot, ref.W_tot), Rel(q.advance, ref.advance), Rel(q.ER_S_SE, ref.ER_S_SE),
-                     Rel(q.v_SE, ref.v_SE),   Rel(q.v_TPO, ref.v_TPO),   Rel(q.F_T_target, ref.F_T_target)};
-      double emax = *std::max_element(e, e + 6);
+      const std::vector<double> q = Extract(r);
+      // a quantity the run does not have gives a NaN error, and then a NaN largest error
+      double e[6], emax = 0.0;
+      for (size_t k = 0; k < 6; ++k) {
+        e[k] = Rel(q[k], ref[k]);
+        emax = std::isnan(e[k]) || std::isnan(emax) ? std::numeric_limits<double>::quiet_NaN() : std::max(emax, e[k]);
+      }
       std::printf("%8.0e %10.3f %7ld %10.2e %10.2e %10.2e %10.2e %10.2e %10.2e%s\n", rtol, med, r.solver.steps, e[0], e[1],
                   e[2], e[3], e[4], e[5], r.status == "ok" ? "" : ("  " + r.status).c_str());
       csv << FormatValue(rtol) << ',' << FormatValue(med) << ',' << r.solver.steps << ',' << r.solver.rhs_evals;

@@ -6,24 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "study/figure.h"
+
 namespace burrow::cli {
 
-struct PlotSeries {
-  std::string title;             ///< legend entry
-  std::string csv;               ///< CSV file (in the output folder), header line first
-  std::string using_expr;        ///< gnuplot "using" expression, e.g. "1:2" or "($1*100):3"
-  std::string style = "lines";   ///< "lines", "points", "linespoints", "boxes", ...
-  std::string filter;            ///< optional: "every" or condition suffix appended verbatim
-};
-
-struct PlotSpec {
-  std::string name;    ///< file name without extension
-  std::string title, xlabel, ylabel;
-  std::vector<PlotSeries> series;
-  bool logx = false, logy = false;
-  std::string extra;   ///< more gnuplot commands before plotting
-  bool enhanced = false;  ///< gnuplot enhanced text (W_{TO} subscripts); off: names print literally
-};
+// the figure data types live with the studies that build figures
+using study::PlotSeries;
+using study::PlotSpec;
 
 /// Writes DIR/NAME.gp and renders DIR/NAME.png and DIR/NAME.svg. Returns false (and the reason in
 /// *why) when gnuplot is missing or fails; figures are a convenience, never a reason to fail a run.

@@ -1,0 +1,13 @@
+# burrow::study: the studies the command line reports, as library code: the paper comparison
+# (levels, rows, tables, figures' data, summary and report) and the ROM against the DEM.
+add_library(burrow_study
+  comparison.cpp
+  paper.cpp
+  paper_figures.cpp
+  paper_level.cpp
+  rom_vs_dem.cpp
+)
+add_library(burrow::study ALIAS burrow_study)
+target_include_directories(burrow_study PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(burrow_study PRIVATE BURROW_VERSION="${PROJECT_VERSION}")
+target_link_libraries(burrow_study PUBLIC burrow::calibration burrow::dem burrow::rom burrow::common)
