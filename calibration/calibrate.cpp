@@ -2,7 +2,6 @@
 
 #include <Eigen/Dense>
 #include <chrono>
-#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <nlopt.hpp>
@@ -19,7 +18,6 @@
 namespace burrow::calibration {
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
 
 
 [[noreturn]] void Bad(const std::string& path, const std::string& msg) {
@@ -65,11 +63,17 @@ struct NloptData {
   double best;
   std::vector<double> best_u;
   const Progress* progress;
+  const StopRequest* stop;
+  bool stopped = false;  // the stop was asked (latched)
+  bool Stop() {
+    if (!stopped && stop && *stop && (*stop)()) stopped = true;
+    return stopped;
+  }
 };
 
 double NloptObjective(unsigned n, const double* x, double* /*grad*/, void* data) {
   auto* d = static_cast<NloptData*>(data);
-  if (g_stop) throw nlopt::forced_stop();  // NLopt returns FORCED_STOP with the best point kept
+  if (d->Stop()) throw nlopt::forced_stop();  // NLopt returns FORCED_STOP with the best point kept
   std::vector<double> u(x, x + n);
   double J;
   try {
@@ -217,12 +221,8 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path) {
   return s;
 }
 
-void RequestStop() { g_stop = 1; }
-bool StopRequested() { return g_stop != 0; }
-
 CalibrationResult Calibrate(const CalibrationSpec& spec, const Scene& base, const Dataset& dataset,
-                            const Progress& progress) {
-  g_stop = 0;
+                            const Progress& progress, const StopRequest& stop) {
   auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   ParameterSpace space(spec.parameters);
@@ -246,11 +246,15 @@ CalibrationResult Calibrate(const CalibrationSpec& spec, const Scene& base, cons
   for (const auto& r : res.before) res.objective_before += r.r * r.r;
   res.history.push_back({objective.evaluations(), "start", res.objective_before, res.objective_before});
 
-  NloptData data{&objective, &res.history, "global", res.objective_before, u, &progress};
+  NloptData data{&objective, &res.history, "global", res.objective_before, u, &progress, &stop};
   nlopt::srand(spec.optimizer.seed);
   size_t n = space.size();
   auto run_stage = [&](nlopt::algorithm alg, long budget, const char* name) {
-    if (budget <= 0 || elapsed() >= spec.optimizer.max_seconds || g_stop) return;
+    if (budget <= 0 || elapsed() >= spec.optimizer.max_seconds) return;
+    if (data.Stop()) {  // asked before this stage began: it does not run
+      res.interrupted = true;
+      return;
+    }
     nlopt::opt opt(alg, n);
     opt.set_lower_bounds(std::vector<double>(n, 0.0));
     opt.set_upper_bounds(std::vector<double>(n, 1.0));
@@ -276,8 +280,8 @@ CalibrationResult Calibrate(const CalibrationSpec& spec, const Scene& base, cons
       res.termination += std::string(name) + ": interrupted (best point so far kept); ";
       res.interrupted = true;
     } catch (const std::exception& e) {
-      res.termination += std::string(name) + ": " + (g_stop ? "interrupted (best point so far kept)" : e.what()) + "; ";
-      res.interrupted = res.interrupted || g_stop;
+      res.termination += std::string(name) + ": " + (data.stopped ? "interrupted (best point so far kept)" : e.what()) + "; ";
+      res.interrupted = res.interrupted || data.stopped;
     }
   };
   if (spec.optimizer.global != "none")

@@ -70,20 +70,16 @@ struct CalibrationResult {
   long evaluations = 0, failed_runs = 0;
   double wall_time_s = 0.0;
   std::string termination;  ///< why the optimiser stopped
-  bool interrupted = false; ///< stopped by RequestStop (SIGINT / SIGTERM): the best point so far
+  bool interrupted = false; ///< stopped by the stop callback: the best point so far
 };
 
 using Progress = std::function<void(const HistoryPoint&)>;
-
-/// Asks a running Calibrate to stop at the next evaluation and return its best point so far
-/// (async-signal-safe: the CLI calls it from its SIGINT / SIGTERM handler).
-void RequestStop();
-/// Whether a stop was requested (Calibrate clears it when it starts).
-bool StopRequested();
+/// Polled before every evaluation; true stops the optimiser, which returns its best point so far.
+using StopRequest = std::function<bool()>;
 
 /// Calibrates `spec` against `dataset`. The start is the base scene's values of the parameters.
 CalibrationResult Calibrate(const CalibrationSpec& spec, const Scene& base, const Dataset& dataset,
-                            const Progress& progress = {});
+                            const Progress& progress = {}, const StopRequest& stop = {});
 
 /// The calibrated parameters as a TOML scene fragment (loadable with --params).
 std::string ParametersToml(const CalibrationSpec& spec, const CalibrationResult& result);

@@ -11,6 +11,7 @@ add_library(burrow_dem
   liggghts_results.cpp
   probe_run.cpp
   dem_cycle.cpp
+  dem_run.cpp
   bed_prepare.cpp
   bed_io.cpp
 )

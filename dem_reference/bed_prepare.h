@@ -1,4 +1,4 @@
-// Bed preparation for a scene (issue 7): the DEM set-up built from the scene's keys (chamber,
+// Bed preparation for a scene: the DEM set-up built from the scene's keys (chamber,
 // soil, dem.*; docs/dem.md), PRM zone insertion, settling in two friction phases, and the key of
 // the inputs that determine the bed (for the on-disk cache, bed_io.h).
 //
@@ -95,7 +95,8 @@ struct BedControl {
   std::int64_t snapshot_every = 0;             ///< [steps] (0: never)
   std::function<void(const Bed&)> snapshot;
   std::function<void(const Bed&)> progress;    ///< after every check
-  std::function<bool()> stop;                  ///< polled after every check: true stops (kInterrupted)
+  std::function<bool()> stop;                  ///< polled after every check: true stops (kInterrupted,
+                                               ///< after the checkpoint)
 };
 
 struct BedRun {

@@ -4,7 +4,7 @@
 //   m du'/dt = F_app - F_radial - c u',
 // with F_radial the grains' radial force on the anchor measured in the step (PartLoad), integrated
 // semi-implicitly once per step (v from the step's load, then u from v). Every part's load is
-// recorded and its work integrated. The cycle's stage machine builds on this (issue 8).
+// recorded and its work integrated. The cycle's stage machine (dem_cycle.h) builds on this.
 #pragma once
 
 #include <array>

@@ -1,15 +1,16 @@
 // burrow calibrate CALIB --out DIR: NLopt calibration of the ROM's parameters against reference
 // data, with held-out validation. Writes the calibrated parameter file (loadable with --params),
 // a report, the objective's history, the residuals before and after, the sensitivity analysis
-// and figures.
+// and figures. Ctrl-C (SIGINT, SIGTERM) stops at the next evaluation: the best point so far is
+// written with status "interrupted" and the exit status is 130.
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <sstream>
 
 #include "calibration/calibrate.h"
 #include "cli/commands.h"
+#include "cli/interrupt.h"
 #include "cli/plot.h"
 #include "common/dataset.h"
 #include "common/error.h"
@@ -75,6 +76,7 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_flag("--leave-one-out", args->leave_one_out,
                 "leave-one-gravity-out validation: fit all gravities but one, predict it, for each");
   cmd->callback([args]() {
+    InterruptScope interrupt;  // one handler for the whole command (both modes)
     calibration::CalibrationSpec spec = calibration::LoadCalibrationSpec(args->calib);
     if (!args->dataset.empty()) spec.dataset = args->dataset;
     if (args->global >= 0) spec.optimizer.global_evaluations = args->global;
@@ -91,7 +93,8 @@ void AddCalibrateCommand(CLI::App& app) {
           << spec.optimizer.global_evaluations << " + " << spec.optimizer.local_evaluations
           << " evaluations) and predicts the one left out.\n\n";
       nlohmann::json folds = nlohmann::json::array();
-      for (size_t k = 0; k < spec.gravities.size(); ++k) {
+      bool interrupted = false;
+      for (size_t k = 0; k < spec.gravities.size() && !interrupted; ++k) {
         calibration::CalibrationSpec fold = spec;
         fold.gravities.erase(fold.gravities.begin() + static_cast<long>(k));
         fold.validate = {spec.gravities[k]};
@@ -107,17 +110,23 @@ void AddCalibrateCommand(CLI::App& app) {
         fold.targets = kept;
         if (!dropped.empty()) rep << "(fold without N = " << spec.gravities[k] << ": not fitted, only published there: " << dropped << ")\n\n";
         std::fprintf(stderr, "calibrate: fold %zu/%zu, leaving out N = %g\n", k + 1, spec.gravities.size(), spec.gravities[k]);
-        calibration::CalibrationResult r = calibration::Calibrate(fold, base.scene, dataset);
-        char title[128];
-        std::snprintf(title, sizeof title, "## N = %.4g left out (fit objective %.4g, %ld evaluations, %.0f s)\n\n",
-                      spec.gravities[k], r.objective_after, r.evaluations, r.wall_time_s);
+        calibration::CalibrationResult r = calibration::Calibrate(fold, base.scene, dataset, {}, interrupt.stop());
+        interrupted = r.interrupted;
+        char title[160];
+        std::snprintf(title, sizeof title, "## N = %.4g left out (fit objective %.4g, %ld evaluations, %.0f s%s)\n\n",
+                      spec.gravities[k], r.objective_after, r.evaluations, r.wall_time_s,
+                      r.interrupted ? ", INTERRUPTED: best point so far" : "");
         rep << title << ResidualTable(r.validation_before, r.validation_after) << "\n";
         folds.push_back({{"N", spec.gravities[k]}, {"objective_after", r.objective_after},
-                         {"validation", ResidualsJson(r.validation_after)}});
+                         {"validation", ResidualsJson(r.validation_after)}, {"interrupted", r.interrupted}});
       }
+      if (interrupted) rep << "INTERRUPTED after " << folds.size() << " of " << spec.gravities.size() << " folds.\n";
       WriteFileAtomic(args->out + "/leave_one_out.md", rep.str());
-      WriteFileAtomic(args->out + "/leave_one_out.json", nlohmann::json{{"folds", folds}}.dump(2) + "\n");
+      WriteFileAtomic(args->out + "/leave_one_out.json",
+                      nlohmann::json{{"status", interrupted ? "interrupted" : "ok"}, {"folds", folds}}.dump(2) + "\n");
       std::printf("%s", rep.str().c_str());
+      if (interrupted) throw Interrupted("leave-one-out validation stopped after " + std::to_string(folds.size()) + " of " +
+                                         std::to_string(spec.gravities.size()) + " folds");
       return;
     }
 
@@ -135,12 +144,7 @@ void AddCalibrateCommand(CLI::App& app) {
       }
     };
     // Ctrl-C / SIGTERM: stop at the next evaluation and write the best point so far
-    auto on_signal = [](int) { calibration::RequestStop(); };
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    calibration::CalibrationResult r = calibration::Calibrate(spec, base.scene, dataset, progress);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    calibration::CalibrationResult r = calibration::Calibrate(spec, base.scene, dataset, progress, interrupt.stop());
     if (r.interrupted) std::fprintf(stderr, "calibrate: interrupted; writing the best point so far\n");
 
     // everything is built before anything is written
@@ -170,6 +174,7 @@ void AddCalibrateCommand(CLI::App& app) {
     rep << "\n![objective history](history.png)\n";
 
     nlohmann::json j = {{"calibration", args->calib},
+                        {"status", r.interrupted ? "interrupted" : "ok"},
                         {"objective_before", r.objective_before},
                         {"objective_after", r.objective_after},
                         {"evaluations", r.evaluations},
@@ -204,6 +209,8 @@ void AddCalibrateCommand(CLI::App& app) {
     }
     std::printf("%s", rep.str().c_str());
     std::printf("\nwrote %s/parameters.toml, report.md, calibration.json, history.csv\n", args->out.c_str());
+    if (r.interrupted) throw Interrupted("calibration stopped after " + std::to_string(r.evaluations) +
+                                         " evaluations; the best point so far is written");
   });
 }
 

@@ -1,13 +1,15 @@
 // burrow sweep SWEEP --out DIR [--resume]: a design-space sweep of the ROM. Points run in
 // parallel (OpenMP); each finished point is appended to DIR/points.csv at once (flushed), so a
 // killed sweep resumes with --resume without redoing or losing any point; DIR/results.csv is the
-// sorted table, DIR/manifest.json the inputs. Failed points are rows with their status.
+// sorted table, DIR/manifest.json the inputs, DIR/summary.json the sweep's status. Failed points
+// are rows with their status. Ctrl-C (SIGINT, SIGTERM) stops after the running points: the table
+// of the finished ones is written, summary.json says "interrupted", and the exit status is 130.
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,6 +18,7 @@
 #include <tuple>
 
 #include "cli/commands.h"
+#include "cli/interrupt.h"
 #include "cli/plot.h"
 #include "common/error.h"
 #include "common/output.h"
@@ -26,8 +29,6 @@
 
 namespace burrow::cli {
 namespace {
-
-volatile std::sig_atomic_t g_sweep_stop = 0;
 
 std::string Header(const rom::SweepSpec& spec) {
   std::string h = "index,status";
@@ -79,6 +80,8 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_option("--max-points", a->max_points, "stop after this many new points (for tests and trials)");
   cmd->add_flag("--no-plots", a->no_plots, "do not render figures");
   cmd->callback([a]() {
+    InterruptScope interrupt;  // one handler for the whole command
+    const std::function<bool()> stop = interrupt.stop();
     rom::SweepSpec spec = rom::LoadSweepSpec(a->sweep);
     LoadedScene base = LoadSceneWithParams(spec.scene, spec.params_files);
     std::vector<std::vector<double>> design = rom::SweepDesign(spec);
@@ -120,12 +123,13 @@ void AddSweepCommand(CLI::App& app) {
     std::atomic<long> finished{0}, failed{0};
     auto t0 = std::chrono::steady_clock::now();
     double last = -1.0;
-    g_sweep_stop = 0;
-    std::signal(SIGINT, [](int) { g_sweep_stop = 1; });
-    std::signal(SIGTERM, [](int) { g_sweep_stop = 1; });
+    std::atomic<bool> stopped{false};
 #pragma omp parallel for schedule(dynamic, 1)
     for (size_t k = 0; k < pending.size(); ++k) {
-      if (g_sweep_stop) continue;
+      if (stopped || stop()) {  // the points not started yet are skipped
+        stopped = true;
+        continue;
+      }
       long i = pending[k];
       std::string status, message;
       std::vector<std::string> outputs;
@@ -161,8 +165,6 @@ void AddSweepCommand(CLI::App& app) {
       }
     }
     out.close();
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
     double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     // the sorted table of everything finished so far
@@ -170,6 +172,22 @@ void AddSweepCommand(CLI::App& app) {
     for (const auto& [i, row] : done) sorted += row + "\n";
     WriteFileAtomic(a->out + "/results.csv", sorted);
     bool complete = done.size() == design.size();
+    const bool interrupted = stopped && !complete;
+    const char* status = complete ? "ok" : interrupted ? "interrupted" : "incomplete";
+    long failed_all = 0;  // rows of every run so far whose status is not ok
+    for (const auto& [i, row] : done) {
+      const size_t c1 = row.find(',') + 1;
+      if (row.compare(c1, row.find(',', c1) - c1, "ok") != 0) ++failed_all;
+    }
+    WriteFileAtomic(a->out + "/summary.json",
+                    nlohmann::json{{"status", status},
+                                   {"points", design.size()},
+                                   {"done", done.size()},
+                                   {"ran", finished.load()},
+                                   {"failed", failed_all},
+                                   {"wall_time_s", elapsed}}
+                            .dump(2) +
+                        "\n");
     std::printf("sweep: %zu of %zu points done (%ld failed this run), %.0f points/min this run -> %s/results.csv\n",
                 done.size(), design.size(), failed.load(), 60.0 * finished / std::max(elapsed, 1e-9), a->out.c_str());
     if (!complete) std::printf("sweep: incomplete; continue with: burrow sweep %s --out %s --resume\n", a->sweep.c_str(), a->out.c_str());
@@ -197,6 +215,9 @@ void AddSweepCommand(CLI::App& app) {
       }
       if (!ok) std::fprintf(stderr, "burrow: warning: figures skipped: %s\n", why.c_str());
     }
+    if (interrupted)
+      throw Interrupted("sweep stopped after " + std::to_string(done.size()) + " of " + std::to_string(design.size()) +
+                        " points; continue with --resume");
   });
 }
 

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/interrupt.h"
 #include "common/error.h"
 #include "common/output.h"
 
@@ -41,6 +42,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const burrow::cli::Interrupted& e) {
+    std::fprintf(stderr, "burrow: interrupted: %s\n", e.what());
+    return burrow::cli::kExitInterrupted;
   } catch (const burrow::InputError& e) {
     std::fprintf(stderr, "burrow: error: %s\n", e.what());
     return 2;

@@ -1,0 +1,53 @@
+#include "cli/interrupt.h"
+
+#include <atomic>
+#include <cassert>
+#include <csignal>
+
+namespace burrow::cli {
+namespace {
+
+// the signal that arrived (0: none); a lock-free atomic is safe to write from a handler and to
+// read from any thread (the sweep polls it from its OpenMP workers)
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+std::atomic<bool> g_active{false};
+
+struct sigaction g_old_int, g_old_term;
+
+extern "C" void OnSignal(int sig) {
+  int none = 0;
+  if (!g_signal.compare_exchange_strong(none, sig)) {
+    // the second signal: the default action, now
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+
+}  // namespace
+
+InterruptScope::InterruptScope() {
+  [[maybe_unused]] bool was = g_active.exchange(true);
+  assert(!was && "one InterruptScope at a time");
+  g_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // interrupted reads and writes carry on; the flag is polled
+  sigaction(SIGINT, &sa, &g_old_int);
+  sigaction(SIGTERM, &sa, &g_old_term);
+}
+
+InterruptScope::~InterruptScope() {
+  sigaction(SIGINT, &g_old_int, nullptr);
+  sigaction(SIGTERM, &g_old_term, nullptr);
+  g_active = false;
+}
+
+bool InterruptScope::requested() const { return g_signal.load(std::memory_order_relaxed) != 0; }
+int InterruptScope::signal_number() const { return g_signal.load(std::memory_order_relaxed); }
+std::function<bool()> InterruptScope::stop() const {
+  return [] { return g_signal.load(std::memory_order_relaxed) != 0; };
+}
+
+}  // namespace burrow::cli
