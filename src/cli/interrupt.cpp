@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cassert>
 #include <csignal>
+#include <utility>
 
 namespace burrow::cli {
 namespace {
@@ -34,8 +35,12 @@ InterruptScope::InterruptScope() {
   sa.sa_handler = OnSignal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = SA_RESTART;  // interrupted reads and writes carry on; the flag is polled
-  sigaction(SIGINT, &sa, &g_old_int);
-  sigaction(SIGTERM, &sa, &g_old_term);
+  // a signal the parent set to be ignored stays ignored (a background job of a script does not
+  // take the terminal's Ctrl-C)
+  for (auto [sig, old] : {std::pair{SIGINT, &g_old_int}, std::pair{SIGTERM, &g_old_term}}) {
+    sigaction(sig, nullptr, old);
+    if (old->sa_handler != SIG_IGN) sigaction(sig, &sa, nullptr);
+  }
 }
 
 InterruptScope::~InterruptScope() {

@@ -4,7 +4,8 @@
 // the calibration), which polls it between chunks of work and returns what it has with status
 // "interrupted". The command then writes its outputs and throws Interrupted, which main() turns
 // into exit status kExitInterrupted. A second signal while the first is being handled ends the
-// process at once (the default action). The previous handlers are restored when the scope ends.
+// process at once (the default action). The previous handlers are restored when the scope ends;
+// a signal that was ignored when the command started (a background job of a script) stays ignored.
 #pragma once
 
 #include <functional>

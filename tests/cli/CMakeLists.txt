@@ -4,6 +4,8 @@ burrow_add_test(paper_test SOURCES paper_test.cpp LIBS nlohmann_json::nlohmann_j
 add_dependencies(paper_test burrow)
 burrow_add_test(dem_cli_test SOURCES dem_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(dem_cli_test burrow)
+burrow_add_test(interrupt_test SOURCES interrupt_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(interrupt_test burrow)
 burrow_add_test(liggghts_test SOURCES liggghts_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(liggghts_test burrow)
 # the LIGGGHTS round trip (~2 min): not in the sanitizer stage (docs/liggghts.md, docs/hardening.md)
