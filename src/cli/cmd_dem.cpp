@@ -286,8 +286,9 @@ void AddDemCommand(CLI::App& app) {
   cmd->add_flag("--no-cache", a->no_cache, "neither read nor write the bed cache");
   cmd->add_flag("--no-plots", a->no_plots, "do not render figures");
   cmd->add_option("--stage", a->stage, "last stage to run: bed (prepare and report the bed), ip (then the "
-                                       "initial penetration to ip.depth, or the probe wished in place), se (then the shaft expansion at depth: "
-                                       "the constant-velocity peak test and SE's force increments), cycle (one burrowing cycle)")
+                                       "initial penetration to ip.depth; always pushed), se (then the probe installed as dem.probe_install "
+                                       "says, the constant-velocity peak test and SE's force increments), cycle (then one "
+                                       "burrowing cycle)")
       ->check(CLI::IsMember({"bed", "ip", "se", "cycle"}));
   cmd->callback([a]() {
     // one handler for the whole command: Ctrl-C during the set-up is seen by the first stage
