@@ -66,9 +66,15 @@ std::string TypeName(Given::Type t) {
   }
 }
 
+// keys that were renamed: the message names the new one
+const std::map<std::string, std::string> kRenamedKeys = {{"dem.probe_install", "ip.install"}};
+
 [[noreturn]] void UnknownKey(const std::string& key, const std::string& where) {
+  auto renamed = kRenamedKeys.find(key);
   throw InputError("unknown key " + key + (where.empty() ? "" : " (" + where + ")") +
-                   DidYouMean(key, SceneParamKeys()) + "; see docs/scenes.md for the keys");
+                   (renamed != kRenamedKeys.end() ? " (renamed " + renamed->second + ", same values)"
+                                                  : DidYouMean(key, SceneParamKeys())) +
+                   "; see docs/scenes.md for the keys");
 }
 
 // flattens a parsed TOML table into dotted keys
