@@ -1,186 +1,609 @@
 #include "calibration/sizing.h"
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <limits>
 #include <nlopt.hpp>
+#include <thread>
 
 #include "common/error.h"
+#include "common/params.h"
+#include "common/text.h"
 #include "rom/cycle.h"
 #include "rom/probe_geometry.h"
 
 namespace burrow::calibration {
 namespace {
 
-// design vector u in [0, 1]^4 -> scene
-struct Box {
-  double D_lo, D_hi, L_lo, L_hi, f_lo, f_hi, er_lo, er_hi;
-};
+// the run's status words, kept in one place (RunSummary::status may become an enum)
+bool RunOk(const RunSummary& r) { return r.status == "ok"; }
+std::string StatusWord(const RunSummary& r) { return r.status; }
 
-Scene Design(const Scene& base, const Box& b, const double* u) {
-  Scene s = base;
-  double ratio = base.probe.cone_diameter / base.probe.shaft_diameter;
-  double D = b.D_lo * std::pow(b.D_hi / b.D_lo, u[0]);
-  s.probe.shaft_diameter = D;
-  s.probe.cone_diameter = ratio * D;
-  s.probe.neck_length = base.probe.neck_length / base.probe.cone_diameter * s.probe.cone_diameter;
-  s.probe.tip_length = base.probe.tip_length / base.probe.cone_diameter * s.probe.cone_diameter;
-  s.probe.shaft_length = b.L_lo + u[1] * (b.L_hi - b.L_lo);
-  s.cycle.target_fraction = b.f_lo + u[2] * (b.f_hi - b.f_lo);
-  s.cycle.ER_S_max = b.er_lo + u[3] * (b.er_hi - b.er_lo);
+constexpr double kBindingMargin = 0.02;   // a limit binds when its margin is below 2 %
+constexpr double kAgreement = 0.01;       // two starts agree when their objectives differ by < 1 %
+
+std::string Num(double v, int digits = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+std::string Fixed(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.1f", v);
+  return b;
+}
+
+// ---- the design vector: free box variables in [0, 1] -> values in scene units
+double ToValue(const BoxRange& r, double u) {
+  if (r.upper <= r.lower) return r.lower;
+  return r.log ? r.lower * std::pow(r.upper / r.lower, u) : r.lower + u * (r.upper - r.lower);
+}
+double ToUnit(const BoxRange& r, double v) {
+  if (r.upper <= r.lower) return 0.0;
+  double u = r.log ? std::log(v / r.lower) / std::log(r.upper / r.lower) : (v - r.lower) / (r.upper - r.lower);
+  return std::clamp(u, 0.0, 1.0);
+}
+
+// the scene for design values (box order: shaft_diameter, shaft_length, target_fraction, ER_S_max)
+Scene DesignScene(const Scene& field, const std::vector<double>& x) {
+  Scene s = field;
+  double ratio = field.probe.cone_diameter / field.probe.shaft_diameter;
+  s.probe.shaft_diameter = x[0];
+  s.probe.cone_diameter = ratio * x[0];
+  s.probe.neck_length = field.probe.neck_length / field.probe.cone_diameter * s.probe.cone_diameter;
+  s.probe.tip_length = field.probe.tip_length / field.probe.cone_diameter * s.probe.cone_diameter;
+  s.probe.shaft_length = x[1];
+  s.cycle.target_fraction = x[2];
+  s.cycle.ER_S_max = x[3];
   return s;
 }
 
-struct Eval {
-  bool ok = false;
-  double advance = 0, W = 0, F = 0, mass = 0, D_exp = 0, cycles = 0, energy = 0;
+// constraint order; c_i = value / limit - 1 <= 0 (unused ones at -1)
+enum ConstraintIndex { kForce, kCone, kDiameter, kMass, kEnergy, kCycles, kDepth, kConstraintCount };
+const char* kConstraintNames[kConstraintCount] = {"max_force", "max_cone_force", "max_diameter", "max_mass",
+                                                   "energy_budget", "max_cycles", "depth"};
+const char* kConstraintUnits[kConstraintCount] = {"N", "N", "m", "kg", "J", "-", "m"};
+
+struct Candidate {
+  RunMeasures m;
+  double objective = 0.0;
+  std::array<double, kConstraintCount> c{};
+  double violation = 0.0;  // largest c_i (> 0: infeasible)
 };
 
-Eval Evaluate(const Scene& s, double depth_to_go) {
-  Eval e;
-  try {
-    ValidateScene(s);
-  } catch (const InputError&) {
-    return e;
-  }
-  RunSummary r = rom::RunCycles(s);
-  if (r.status != "ok" || r.advance_per_cycle <= 0) return e;
-  e.ok = true;
-  e.advance = r.advance_per_cycle;
-  e.W = r.work.total();
-  e.F = std::max(r.F_S_r_target, r.F_Tcyl_r_target);
-  e.mass = rom::MakeProbeGeometry(s.probe).mass_shaft + rom::MakeProbeGeometry(s.probe).mass_tip;
-  e.D_exp = s.probe.shaft_diameter * (1.0 + s.cycle.ER_S_max);
-  e.cycles = depth_to_go / e.advance;  // continuous estimate from one cycle
-  e.energy = e.cycles * e.W;
-  return e;
+void Judge(Candidate& k, const SizingSpec& spec, double depth_to_go) {
+  const SizingLimits& L = spec.limits;
+  const RunMeasures& m = k.m;
+  auto rel = [](double v, double limit) { return limit > 0 ? v / limit - 1.0 : -1.0; };
+  k.c[kForce] = rel(m.F_max(), L.max_force);
+  k.c[kCone] = rel(m.Q_T_max, L.max_cone_force);
+  k.c[kDiameter] = rel(m.D_expanded, L.max_diameter);
+  k.c[kMass] = rel(m.mass, L.max_mass);
+  k.c[kEnergy] = rel(m.energy, L.energy_budget);
+  k.c[kCycles] = rel(m.reached ? m.cycles : m.cycles_to_depth, spec.max_cycles);
+  k.c[kDepth] = m.screened ? 0.0 : (m.reached ? -1.0 : std::max(1e-3, (spec.target_depth - m.depth_reached) / depth_to_go));
+  k.violation = *std::max_element(k.c.begin(), k.c.end());
+  k.objective = spec.objective == "cycles" ? m.cycles_to_depth : m.energy_to_depth;
 }
 
 struct Problem {
-  const Scene* base;
+  const Scene* field;
   const SizingSpec* spec;
-  Box box;
+  const SizingBox* box;
+  std::vector<int> free;  // indices of the free box variables
   double depth_to_go;
-  long evals = 0;
+  long evals = 0, full_runs = 0;
+  // one-entry cache: NLopt asks for the objective and then the constraints at the same point
+  std::vector<double> last_u;
+  Candidate last;
+  // the best full-run feasible point and the full-run point closest to feasibility
+  bool have_feasible = false, have_closest = false;
+  Candidate best, closest, closest_screened;
+  std::vector<double> best_x, closest_x, closest_screened_x;
+  bool have_closest_screened = false;
+
+  std::vector<double> Values(const double* u) const {
+    std::vector<double> x;
+    for (const auto& r : box->ranges) x.push_back(r.lower);
+    for (size_t i = 0; i < free.size(); ++i) x[free[i]] = ToValue(box->ranges[free[i]], u[i]);
+    return x;
+  }
 };
 
-// constraint values c(u) <= 0, scaled by their limits
-std::vector<double> Constraints(const Problem& p, const Eval& e) {
-  const SizingLimits& L = p.spec->limits;
-  std::vector<double> c;
-  if (!e.ok) return std::vector<double>(5, 1.0);
-  c.push_back(L.max_force > 0 ? e.F / L.max_force - 1.0 : -1.0);
-  c.push_back(L.max_diameter > 0 ? e.D_exp / L.max_diameter - 1.0 : -1.0);
-  c.push_back(L.max_mass > 0 ? e.mass / L.max_mass - 1.0 : -1.0);
-  c.push_back(L.energy_budget > 0 ? e.energy / L.energy_budget - 1.0 : -1.0);
-  c.push_back(e.cycles / p.spec->max_cycles - 1.0);
-  return c;
+// The whole-run measures of the design x. Screening, never a result: a design is judged without
+// its full run only when it certainly or almost certainly breaks a limit -- its geometry, its first
+// cycle (whose maxima are lower bounds of the run's), or one cycle with the probe installed one
+// advance above the target depth (the last cycle's forces within a few %; screened beyond 10 %).
+Candidate Evaluate(const Problem& p, const std::vector<double>& x, bool* full_run) {
+  const SizingSpec& spec = *p.spec;
+  const SizingLimits& L = spec.limits;
+  Candidate k;
+  Scene s = DesignScene(*p.field, x);
+  *full_run = false;
+  try {
+    ValidateScene(s);
+  } catch (const InputError& e) {
+    k.m.status = "invalid_input", k.m.message = e.what();
+    k.m.cycles_to_depth = 10.0 * spec.max_cycles;
+    k.m.energy_to_depth = 1e12;
+    for (double& c : k.c) c = 1.0;
+    k.violation = 1.0;
+    k.objective = spec.objective == "cycles" ? k.m.cycles_to_depth : k.m.energy_to_depth;
+    return k;
+  }
+  auto one_cycle = [&](double depth) {
+    Scene one = s;
+    one.ip.depth = depth;
+    one.cycle.cycles = 1;
+    one.cycle.target_depth = 0.0;
+    return MeasureRun(s, rom::RunCycles(one), spec.target_depth);
+  };
+  auto over = [](double v, double limit, double factor) { return limit > 0 && v > factor * limit; };
+  // the first cycle: a failure here is the full run's failure; its maxima are lower bounds
+  RunMeasures m1 = one_cycle(s.ip.depth);
+  if (m1.cycles < 1) {
+    *full_run = true;
+    k.m = m1;
+    Judge(k, spec, p.depth_to_go);
+    return k;
+  }
+  bool certain = over(m1.F_max(), L.max_force, 1.0) || over(m1.Q_T_max, L.max_cone_force, 1.0) ||
+                 over(m1.D_expanded, L.max_diameter, 1.0) || over(m1.mass, L.max_mass, 1.0);
+  RunMeasures screened = m1;
+  if (!certain) {
+    // one cycle near the bottom: the deepest cycle's forces, and with the first the run's estimates
+    double deep = std::max(s.ip.depth, spec.target_depth - m1.advance_first);
+    RunMeasures md = one_cycle(deep);
+    if (md.cycles == 1) {
+      if (md.F_shaft_max > screened.F_shaft_max) screened.F_shaft_max = md.F_shaft_max, screened.F_shaft_cycle = 0;
+      if (md.F_tip_max > screened.F_tip_max) screened.F_tip_max = md.F_tip_max, screened.F_tip_cycle = 0;
+      screened.Q_T_max = std::max(screened.Q_T_max, md.Q_T_max);
+      double adv = 0.5 * (m1.advance_first + md.advance_first);
+      double n = adv > 0 ? p.depth_to_go / adv : 1e9;
+      screened.cycles_to_depth = n;
+      screened.energy_to_depth = 0.5 * (m1.energy + md.energy) * n;
+      certain = over(screened.F_max(), L.max_force, 1.1) || over(screened.Q_T_max, L.max_cone_force, 1.1) ||
+                n > 1.5 * spec.max_cycles || over(screened.energy_to_depth, L.energy_budget, 1.5);
+    }
+  } else {
+    screened.cycles_to_depth = m1.advance_first > 0 ? p.depth_to_go / m1.advance_first : 1e9;
+    screened.energy_to_depth = m1.energy * screened.cycles_to_depth;
+  }
+  if (certain) {
+    screened.screened = true;
+    screened.reached = false;
+    screened.energy = screened.energy_to_depth;  // the estimate, for the energy limit's ranking
+    k.m = screened;
+    Judge(k, spec, p.depth_to_go);
+    return k;
+  }
+  // the whole run to the target depth
+  *full_run = true;
+  k.m = MeasureRun(s, rom::RunCycles(s), spec.target_depth);
+  Judge(k, spec, p.depth_to_go);
+  return k;
 }
 
-double Objective(unsigned n, const double* u, double*, void* data) {
-  auto* p = static_cast<Problem*>(data);
-  ++p->evals;
-  (void)n;
-  Eval e = Evaluate(Design(*p->base, p->box, u), p->depth_to_go);
-  if (!e.ok) return 1e6;  // a design that cannot burrow: far from the optimum, never an exception
-  return p->spec->objective == "cycles" ? e.cycles : e.energy;
+const Candidate& EvaluateCached(Problem& p, const double* u) {
+  std::vector<double> uu(u, u + p.free.size());
+  if (uu == p.last_u && !p.last_u.empty()) return p.last;
+  ++p.evals;
+  std::vector<double> x = p.Values(u);
+  bool full = false;
+  p.last = Evaluate(p, x, &full);
+  p.last_u = uu;
+  const Candidate& k = p.last;
+  if (full) {
+    ++p.full_runs;
+    if (k.violation <= 0.0 && (!p.have_feasible || k.objective < p.best.objective))
+      p.best = k, p.best_x = x, p.have_feasible = true;
+    if (!p.have_closest || k.violation < p.closest.violation) p.closest = k, p.closest_x = x, p.have_closest = true;
+  } else if (!p.have_closest_screened || k.violation < p.closest_screened.violation) {
+    p.closest_screened = k, p.closest_screened_x = x, p.have_closest_screened = true;
+  }
+  return p.last;
+}
+
+double ObjectiveFn(unsigned, const double* u, double*, void* data) {
+  return EvaluateCached(*static_cast<Problem*>(data), u).objective;
 }
 
 void ConstraintsFn(unsigned m, double* result, unsigned, const double* u, double*, void* data) {
-  auto* p = static_cast<Problem*>(data);
-  Eval e = Evaluate(Design(*p->base, p->box, u), p->depth_to_go);
-  std::vector<double> c = Constraints(*p, e);
-  for (unsigned i = 0; i < m; ++i) result[i] = c[i];
+  const Candidate& k = EvaluateCached(*static_cast<Problem*>(data), u);
+  for (unsigned i = 0; i < m; ++i) result[i] = k.c[i];
+}
+
+// one start: ISRES over the box, then COBYLA from its best point
+SizingStart RunStart(const Scene& field, const SizingSpec& spec, const SizingBox& box, const std::vector<int>& free,
+                     double depth_to_go, unsigned seed, Problem* out) {
+  Problem& p = *out;
+  p.field = &field, p.spec = &spec, p.box = &box, p.free = free, p.depth_to_go = depth_to_go;
+  SizingStart st;
+  st.seed = seed;
+  unsigned n = static_cast<unsigned>(free.size());
+  // the starting point: the base scene's probe, clamped into the box
+  std::vector<double> base_x = {field.probe.shaft_diameter, field.probe.shaft_length, field.cycle.target_fraction,
+                                field.cycle.ER_S_max};
+  std::vector<double> u(n);
+  for (unsigned i = 0; i < n; ++i) u[i] = ToUnit(box.ranges[free[i]], base_x[free[i]]);
+  if (n == 0) {
+    EvaluateCached(p, u.data());
+    st.termination = "no free variable";
+  } else {
+    nlopt::srand(seed);  // thread-local in NLopt: each start has its own stream
+    std::vector<double> tol(kConstraintCount, 1e-6);
+    {
+      nlopt::opt g(nlopt::GN_ISRES, n);
+      g.set_lower_bounds(std::vector<double>(n, 0.0));
+      g.set_upper_bounds(std::vector<double>(n, 1.0));
+      g.set_min_objective(ObjectiveFn, &p);
+      g.add_inequality_mconstraint(ConstraintsFn, &p, tol);
+      g.set_maxeval(static_cast<int>(std::max(1L, spec.global_evaluations)));
+      // a smaller population than NLopt's 20 (n + 1): more generations within the budget
+      g.set_population(static_cast<unsigned>(6 * (n + 1)));
+      double f = 0;
+      std::vector<double> ug = u;
+      try {
+        g.optimize(ug, f);
+      } catch (const std::exception&) {
+        // the tracked best points stay valid
+      }
+    }
+    // polish from the best feasible point (or the closest to feasibility)
+    const std::vector<double>* from = p.have_feasible ? &p.best_x : p.have_closest ? &p.closest_x : nullptr;
+    if (from && spec.local_evaluations > 0) {
+      for (unsigned i = 0; i < n; ++i) u[i] = ToUnit(box.ranges[free[i]], (*from)[free[i]]);
+      nlopt::opt l(nlopt::LN_COBYLA, n);
+      l.set_lower_bounds(std::vector<double>(n, 0.0));
+      l.set_upper_bounds(std::vector<double>(n, 1.0));
+      l.set_min_objective(ObjectiveFn, &p);
+      l.add_inequality_mconstraint(ConstraintsFn, &p, tol);
+      l.set_maxeval(static_cast<int>(spec.local_evaluations));
+      l.set_xtol_abs(1e-4);
+      l.set_ftol_rel(1e-6);
+      std::vector<double> step(n);
+      for (unsigned i = 0; i < n; ++i) step[i] = std::max(0.01, std::min(0.05, std::max(u[i], 1.0 - u[i]) * 0.5));
+      l.set_initial_step(step);
+      double f = 0;
+      try {
+        nlopt::result res = l.optimize(u, f);
+        st.termination = res == nlopt::MAXEVAL_REACHED ? "local budget used up"
+                         : res == nlopt::XTOL_REACHED  ? "local step below 1e-4 of the box"
+                         : res == nlopt::FTOL_REACHED  ? "local objective change below 1e-6"
+                                                       : "local stage ended (NLopt code " + std::to_string(int(res)) + ")";
+      } catch (const std::exception& e) {
+        st.termination = std::string("local stage stopped: ") + e.what();
+      }
+    } else {
+      st.termination = "no candidate to polish";
+    }
+  }
+  st.feasible = p.have_feasible;
+  if (p.have_feasible) st.objective = p.best.objective, st.design = p.best_x;
+  else if (p.have_closest) st.objective = p.closest.objective, st.design = p.closest_x;
+  st.evaluations = p.evals, st.full_runs = p.full_runs;
+  return st;
+}
+
+std::string ObjectiveText(const std::string& objective, double v) {
+  return objective == "cycles" ? Num(v) + " cycles" : Num(v) + " J";
 }
 
 }  // namespace
 
+const BoxRange* SizingBox::Find(const std::string& key) const {
+  for (const auto& r : ranges)
+    if (r.key == key) return &r;
+  return nullptr;
+}
+
+SizingBox DefaultSizingBox(const Scene& base, const SizingLimits& limits) {
+  double er_hi = limits.max_expansion > 0 ? std::min(limits.max_expansion, 5.0) : base.cycle.ER_S_max;
+  SizingBox b;
+  b.ranges = {{"shaft_diameter", "probe.shaft_diameter", "m", 0.01, 0.2, true},
+              {"shaft_length", "probe.shaft_length", "m", 0.05, 0.5, false},
+              {"target_fraction", "cycle.target_fraction", "-", 0.5, 0.95, false},
+              {"ER_S_max", "cycle.ER_S_max", "-", std::min(0.1, er_hi), er_hi, false}};
+  return b;
+}
+
+void ApplyBoxOverride(SizingBox& box, const std::string& text, const SizingLimits& limits) {
+  std::vector<std::string> keys;
+  for (const auto& r : box.ranges) keys.push_back(r.key);
+  auto eq = text.find('=');
+  std::string key = Trim(text.substr(0, eq));
+  BoxRange* r = nullptr;
+  for (auto& x : box.ranges)
+    if (x.key == key) r = &x;
+  if (eq == std::string::npos || !r)
+    throw InputError("size --box \"" + text + "\": unknown design variable \"" + key + "\"" + DidYouMean(key, keys) +
+                     "; allowed: " + Join(keys, ", ") + " (as KEY=LO:HI)");
+  std::string range = Trim(text.substr(eq + 1));
+  auto colon = range.find(':');
+  auto number = [&](const std::string& t, double* v) {
+    std::string s = Trim(t);
+    char* end = nullptr;
+    *v = std::strtod(s.c_str(), &end);
+    return !s.empty() && end == s.c_str() + s.size() && std::isfinite(*v);
+  };
+  double lo = 0, hi = 0;
+  if (colon == std::string::npos || !number(range.substr(0, colon), &lo) || !number(range.substr(colon + 1), &hi))
+    throw InputError("size --box " + key + " = \"" + range + "\": must be LO:HI, two finite numbers [" + r->unit + "]");
+  if (lo > hi)
+    throw InputError("size --box " + key + " = " + FormatValue(lo) + ":" + FormatValue(hi) + " " + r->unit +
+                     ": LO must not exceed HI");
+  const ParamDef* def = FindParam(r->scene_key);
+  BURROW_ASSERT(def, "box key without a scene key");
+  for (double v : {lo, hi}) {
+    try {
+      def->Check(v / def->to_si);
+    } catch (const InputError&) {
+      throw InputError("size --box " + key + " = " + FormatValue(lo) + ":" + FormatValue(hi) + " " + r->unit +
+                       ": both ends must be in the range of " + r->scene_key + ", " + def->RangeText() +
+                       (r->unit == "-" ? "" : " " + r->unit));
+    }
+  }
+  if (r->key == "ER_S_max" && limits.max_expansion > 0 && hi > limits.max_expansion)
+    throw InputError("size --box ER_S_max = " + FormatValue(lo) + ":" + FormatValue(hi) + ": HI must not exceed --max-expansion = " +
+                     FormatValue(limits.max_expansion));
+  r->lower = lo, r->upper = hi;
+}
+
+RunMeasures MeasureRun(const Scene& scene, const RunSummary& run, double target_depth) {
+  RunMeasures m;
+  m.ran = true;
+  m.status = StatusWord(run);
+  m.message = run.message;
+  m.cycles = run.cycles_completed;
+  m.depth_reached = run.depth_reached;
+  m.reached = RunOk(run) && run.depth_reached >= target_depth;
+  m.energy = run.work.total();
+  rom::ProbeGeometry g = rom::MakeProbeGeometry(scene.probe);
+  m.mass = g.mass_shaft + g.mass_tip;
+  m.D_expanded = scene.probe.shaft_diameter * (1.0 + scene.cycle.ER_S_max);
+  // the largest forces over every stage of every cycle (the first cycle's targets included)
+  m.F_shaft_max = run.F_S_r_target, m.F_shaft_cycle = 1;
+  m.F_tip_max = run.F_Tcyl_r_target, m.F_tip_cycle = 1;
+  m.Q_T_max = run.ip.Q_T_end;
+  std::vector<double> shaft_adv(m.cycles + 1, 0.0), tip_adv(m.cycles + 1, 0.0), work(m.cycles + 2, 0.0);
+  for (const auto& st : run.stages) {
+    if (st.F_S_r_end > m.F_shaft_max) m.F_shaft_max = st.F_S_r_end, m.F_shaft_cycle = st.cycle;
+    if (st.F_Tcyl_r_end > m.F_tip_max) m.F_tip_max = st.F_Tcyl_r_end, m.F_tip_cycle = st.cycle;
+    m.Q_T_max = std::max(m.Q_T_max, st.Q_T_end);
+    m.ER_S_max_reached = std::max(m.ER_S_max_reached, st.ER_S_end);
+    if (st.cycle >= 1 && st.cycle <= m.cycles && st.stage == Stage::TAC)
+      shaft_adv[st.cycle] = st.shaft_advance, tip_adv[st.cycle] = st.tip_advance;
+    if (st.cycle >= 1 && st.cycle <= m.cycles + 1) work[st.cycle] += st.work;
+  }
+  if (m.cycles > 0) {
+    m.advance_first = shaft_adv[1], m.advance_last = shaft_adv[m.cycles];
+    double total = 0;
+    for (int i = 1; i <= m.cycles; ++i) total += shaft_adv[i];
+    m.advance_mean = total / m.cycles;
+  }
+  // smooth objectives: the last cycle counted by the fraction of it needed to reach the depth
+  if (m.reached && m.cycles > 0) {
+    double a = tip_adv[m.cycles];
+    double frac = a > 0 ? std::clamp((target_depth - (run.depth_reached - a)) / a, 0.0, 1.0) : 1.0;
+    m.cycles_to_depth = m.cycles - 1 + frac;
+    m.energy_to_depth = m.energy - (1.0 - frac) * work[m.cycles];
+  } else if (m.cycles > 0 && m.advance_mean > 0) {
+    double rest = std::max(0.0, target_depth - run.depth_reached) / m.advance_mean;
+    m.cycles_to_depth = m.cycles + rest;
+    double W_cycle = 0;
+    for (int i = 1; i <= m.cycles; ++i) W_cycle += work[i];
+    m.energy_to_depth = m.energy + rest * W_cycle / m.cycles;
+  } else {
+    m.cycles_to_depth = 1e9;  // no cycle completed: far from any optimum
+    m.energy_to_depth = 1e12;
+  }
+  return m;
+}
+
 SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
-  if (!(spec.target_depth > base.ip.depth))
+  auto wall_start = std::chrono::steady_clock::now();
+  if (!(spec.target_depth > base.ip.depth) || !std::isfinite(spec.target_depth))
     throw InputError("size --depth = " + FormatValue(spec.target_depth) + " m: must exceed the initial penetration depth " +
                      FormatValue(base.ip.depth) + " m (ip.depth)");
   if (spec.objective != "energy" && spec.objective != "cycles")
     throw InputError("size --objective = \"" + spec.objective + "\": must be energy or cycles");
   const SizingLimits& L = spec.limits;
-  for (auto [name, v] : {std::pair{"--max-force", L.max_force}, {"--max-expansion", L.max_expansion},
-                         {"--max-diameter", L.max_diameter}, {"--max-mass", L.max_mass}, {"--energy", L.energy_budget}})
+  for (auto [name, v] : {std::pair{"--max-force", L.max_force}, {"--max-cone-force", L.max_cone_force},
+                         {"--max-expansion", L.max_expansion}, {"--max-diameter", L.max_diameter},
+                         {"--max-mass", L.max_mass}, {"--energy", L.energy_budget}})
     if (!(v >= 0) || !std::isfinite(v))
       throw InputError(std::string("size ") + name + " = " + FormatValue(v) + ": must be >= 0 (0: no limit)");
+  if (spec.max_cycles < 1) throw InputError("size --max-cycles = " + std::to_string(spec.max_cycles) + ": must be >= 1");
+  if (spec.global_evaluations < 1 || spec.local_evaluations < 0)
+    throw InputError("size --evaluations = " + std::to_string(spec.global_evaluations) + ": must be >= 1");
+  if (spec.seeds.empty()) throw InputError("size: at least one start (seed) is needed");
+  SizingBox box = spec.box.ranges.empty() ? DefaultSizingBox(base, L) : spec.box;
+  BURROW_ASSERT(box.ranges.size() == 4, "the sizing box has four variables");
+
   // in the field there is no chamber: make the scene's chamber deep and wide enough for the depth
   Scene field = base;
   field.chamber.height = std::max(base.chamber.height, 1.5 * spec.target_depth + 0.2);
   field.chamber.diameter = std::max(base.chamber.diameter, 1.0);
-  double er_hi = L.max_expansion > 0 ? std::min(L.max_expansion, 5.0) : base.cycle.ER_S_max;
-  Problem p{&field, &spec, Box{0.01, 0.2, 0.05, 0.5, 0.5, 0.95, std::min(0.1, er_hi), er_hi}, spec.target_depth - base.ip.depth};
+  field.cycle.target_depth = spec.target_depth;
+  field.cycle.cycles = spec.max_cycles;
+  double depth_to_go = spec.target_depth - base.ip.depth;
+  std::vector<int> free;
+  for (int i = 0; i < 4; ++i)
+    if (box.ranges[i].upper > box.ranges[i].lower) free.push_back(i);
 
-  nlopt::opt opt(nlopt::LN_COBYLA, 4);
-  opt.set_lower_bounds(std::vector<double>(4, 0.0));
-  opt.set_upper_bounds(std::vector<double>(4, 1.0));
-  opt.set_min_objective(Objective, &p);
-  opt.add_inequality_mconstraint(ConstraintsFn, &p, std::vector<double>(5, 1e-4));
-  opt.set_maxeval(static_cast<int>(spec.evaluations));
-  opt.set_xtol_rel(1e-4);
-  opt.set_initial_step(0.1);
-  // start from the scene's own probe (clamped into the box)
-  std::vector<double> u = {
-      std::clamp(std::log(base.probe.shaft_diameter / 0.01) / std::log(0.2 / 0.01), 0.0, 1.0),
-      std::clamp((base.probe.shaft_length - 0.05) / 0.45, 0.0, 1.0),
-      std::clamp((base.cycle.target_fraction - 0.5) / 0.45, 0.0, 1.0),
-      p.box.er_hi > p.box.er_lo ? std::clamp((base.cycle.ER_S_max - p.box.er_lo) / (p.box.er_hi - p.box.er_lo), 0.0, 1.0) : 0.0};
-  double f = 0.0;
-  try {
-    opt.optimize(u, f);
-  } catch (const std::exception&) {
-    // COBYLA's roundoff-limited stop still leaves its best point in u
-  }
+  // the starts side by side (RunCycles and NLopt's random stream are per thread)
+  size_t n_starts = spec.seeds.size();
+  std::vector<Problem> problems(n_starts);
+  std::vector<SizingStart> starts(n_starts);
+  std::vector<std::exception_ptr> errors(n_starts);
+  auto run = [&](size_t i) {
+    try {
+      starts[i] = RunStart(field, spec, box, free, depth_to_go, spec.seeds[i], &problems[i]);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (size_t i = 1; i < n_starts; ++i) threads.emplace_back(run, i);
+  run(0);
+  for (auto& t : threads) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
 
   SizingResult res;
-  res.evaluations = p.evals;
-  const char* var[] = {"shaft diameter", "shaft length", "target fraction", "ER_S_max"};
-  for (int i = 0; i < 4; ++i)
-    if ((u[i] < 1e-3 || u[i] > 1 - 1e-3) && !(i == 3 && p.box.er_hi <= p.box.er_lo)) res.at_bounds.push_back(var[i]);
-  Scene best = Design(field, p.box, u.data());
-  Eval e = Evaluate(best, p.depth_to_go);
-  res.shaft_diameter = best.probe.shaft_diameter, res.cone_diameter = best.probe.cone_diameter;
-  res.shaft_length = best.probe.shaft_length, res.target_fraction = best.cycle.target_fraction;
-  res.ER_S_max = best.cycle.ER_S_max;
-  res.mass = e.mass;
-  res.advance_per_cycle = e.advance;
-  std::vector<double> c = Constraints(p, e);
-  const char* names[] = {"max_force", "max_diameter", "max_mass", "energy_budget", "max_cycles"};
-  double values[] = {e.F, e.D_exp, e.mass, e.energy, e.cycles};
-  double limits[] = {L.max_force, L.max_diameter, L.max_mass, L.energy_budget, static_cast<double>(spec.max_cycles)};
-  double worst = -1e300;
-  std::string worst_name;
-  for (int i = 0; i < 5; ++i) {
+  res.box = box;
+  res.starts = starts;
+  for (const auto& s : starts) res.evaluations += s.evaluations, res.full_runs += s.full_runs;
+
+  // the result: the best feasible point of any start, else the candidate closest to the limits
+  int best = -1;
+  for (size_t i = 0; i < n_starts; ++i)
+    if (problems[i].have_feasible && (best < 0 || problems[i].best.objective < problems[best].best.objective))
+      best = static_cast<int>(i);
+  std::vector<double> x;
+  if (best >= 0) {
+    x = problems[best].best_x;
+  } else {
+    const Candidate* c = nullptr;
+    for (auto& p : problems) {
+      if (p.have_closest && (!c || p.closest.violation < c->violation)) c = &p.closest, x = p.closest_x;
+    }
+    if (!c)
+      for (auto& p : problems)
+        if (p.have_closest_screened && (!c || p.closest_screened.violation < c->violation))
+          c = &p.closest_screened, x = p.closest_screened_x;
+    if (!c) x = {box.ranges[0].lower, box.ranges[1].lower, box.ranges[2].lower, box.ranges[3].lower};
+  }
+
+  // the verification: the full run of the chosen design (the same run the search judged)
+  res.scene = DesignScene(field, x);
+  res.shaft_diameter = res.scene.probe.shaft_diameter, res.cone_diameter = res.scene.probe.cone_diameter;
+  res.shaft_length = res.scene.probe.shaft_length, res.target_fraction = res.scene.cycle.target_fraction;
+  res.ER_S_max = res.scene.cycle.ER_S_max;
+  bool valid = true;
+  try {
+    ValidateScene(res.scene);
+  } catch (const InputError&) {
+    valid = false;
+  }
+  if (valid) res.verification = rom::RunCycles(res.scene);
+  res.measures = MeasureRun(res.scene, res.verification, spec.target_depth);
+  Candidate k;
+  k.m = res.measures;
+  Judge(k, spec, depth_to_go);
+  const RunMeasures& m = res.measures;
+  double values[kConstraintCount] = {m.F_max(), m.Q_T_max, m.D_expanded, m.mass, m.energy,
+                                     static_cast<double>(m.cycles), m.depth_reached};
+  double limits[kConstraintCount] = {L.max_force, L.max_cone_force, L.max_diameter, L.max_mass, L.energy_budget,
+                                     static_cast<double>(spec.max_cycles), spec.target_depth};
+  int worst = -1;
+  for (int i = 0; i < kConstraintCount; ++i) {
     if (limits[i] <= 0) continue;
-    double margin = -c[i];
-    res.constraints.push_back({names[i], values[i], limits[i], margin, margin < 0.02});
-    if (c[i] > worst) worst = c[i], worst_name = names[i];
+    double margin = i == kDepth ? (m.reached ? 0.0 : -k.c[kDepth]) : -k.c[i];
+    if (i == kCycles && !m.reached) margin = -k.c[kCycles];
+    res.constraints.push_back({kConstraintNames[i], kConstraintUnits[i], i == kCycles && !m.reached ? m.cycles_to_depth : values[i],
+                               limits[i], margin, i != kDepth && margin >= 0 && margin < kBindingMargin});
+    if (k.c[i] > 0 && (worst < 0 || k.c[i] > k.c[worst])) worst = i;
   }
-  if (!e.ok) {
-    res.message = "no design burrows: the best candidate cannot complete a cycle (anchor slip or no advance)";
-    return res;
+  res.feasible = valid && k.violation <= 0.0;
+
+  // what limits the design: a binding constraint, a box edge, or neither
+  for (size_t j = 0; j < free.size(); ++j) {
+    const BoxRange& r = box.ranges[free[j]];
+    double u = ToUnit(r, x[free[j]]);
+    if (u < 1e-3) res.at_bounds.push_back(r.key + " (lower edge " + Num(r.lower) + (r.unit == "-" ? "" : " " + r.unit) + ")");
+    if (u > 1 - 1e-3) res.at_bounds.push_back(r.key + " (upper edge " + Num(r.upper) + (r.unit == "-" ? "" : " " + r.unit) + ")");
   }
-  if (worst > 1e-3) {
-    res.message = "no design meets the limits: " + worst_name + " binds (best candidate exceeds it by " +
-                  FormatValue(std::round(worst * 1000) / 10) + " %)";
-    return res;
+  auto describe = [&](int i) -> std::string {
+    switch (i) {
+      case kForce:
+        return m.F_tip_max >= m.F_shaft_max
+                   ? "the tip anchor reaches " + Num(m.F_tip_max) + " N in cycle " + std::to_string(m.F_tip_cycle)
+                   : "the shaft anchor reaches " + Num(m.F_shaft_max) + " N in cycle " + std::to_string(m.F_shaft_cycle);
+      case kCone: return "the cone resistance reaches " + Num(m.Q_T_max) + " N";
+      case kDiameter: return "the expanded shaft is " + Num(m.D_expanded) + " m across";
+      case kMass: return "the probe weighs " + Num(m.mass) + " kg";
+      case kEnergy: return "the run to the depth takes " + Num(m.energy) + " J";
+      case kCycles: return "the run takes " + Num(m.reached ? m.cycles : m.cycles_to_depth) + " cycles";
+      default: return "";
+    }
+  };
+  if (res.feasible) {
+    std::vector<std::string> binds;
+    for (int i = 0; i < kConstraintCount; ++i)
+      if (limits[i] > 0 && i != kDepth && -k.c[i] < kBindingMargin)
+        binds.push_back(std::string(kConstraintNames[i]) + " (" + describe(i) + ", limit " + Num(limits[i]) + " " +
+                        kConstraintUnits[i] + ", margin " + Fixed(-100 * k.c[i]) + " %)");
+    std::string box_text = res.at_bounds.empty() ? "" : "the search box's edge holds " + Join(res.at_bounds, ", ") +
+                                                            " (move it with --box KEY=LO:HI)";
+    if (!binds.empty())
+      res.limited_by = "Limited by " + Join(binds, "; ") + (box_text.empty() ? "" : "; and " + box_text) + ".";
+    else if (!box_text.empty())
+      res.limited_by = "No limit binds: " + box_text + ".";
+    else
+      res.limited_by = "Neither a limit nor the box binds: the objective's own optimum inside the box.";
+  } else {
+    std::string reason;
+    if (!valid) {
+      reason = "no valid design in the box";
+    } else if (worst == kDepth || worst < 0) {
+      reason = "the target depth " + Num(spec.target_depth) + " m cannot be reached: the closest candidate stops at " +
+               Num(m.depth_reached) + " m (" + m.status + (m.message.empty() ? "" : ": " + m.message) + ")";
+    } else {
+      reason = std::string(kConstraintNames[worst]) + " cannot be met: the closest candidate's " + describe(worst) +
+               " against the limit of " + Num(limits[worst]) + " " + kConstraintUnits[worst] + " (" +
+               Fixed(100 * k.c[worst]) + " % over)";
+    }
+    res.message = reason;
   }
-  // verify with the full multi-cycle run to the depth
-  Scene v = best;
-  v.cycle.target_depth = spec.target_depth;
-  v.cycle.cycles = spec.max_cycles;
-  res.verification = rom::RunCycles(v);
-  res.cycles = res.verification.cycles_completed;
-  res.energy = res.verification.work.total();
-  res.feasible = res.verification.status == "ok";
-  if (!res.feasible) res.message = "the design stops before the depth: " + res.verification.status + " " + res.verification.message;
-  else if (L.energy_budget > 0 && res.energy > L.energy_budget * 1.001) {
-    res.feasible = false;
-    res.message = "no design meets the limits: energy_budget binds in the verification run (" +
-                  FormatValue(res.energy) + " J > " + FormatValue(L.energy_budget) + " J)";
+
+  // convergence: the starts' best objectives side by side
+  std::vector<std::string> vals;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  bool all_feasible = true;
+  for (const auto& s : starts) {
+    vals.push_back("seed " + std::to_string(s.seed) + ": " + (s.feasible ? ObjectiveText(spec.objective, s.objective) : "no feasible point"));
+    all_feasible = all_feasible && s.feasible;
+    if (s.feasible) lo = std::min(lo, s.objective), hi = std::max(hi, s.objective);
   }
+  if (starts.size() < 2) {
+    res.converged = false;
+    res.convergence = "one start only (" + vals[0] + "): convergence not checked";
+  } else if (!res.feasible) {
+    res.converged = false;
+    res.convergence = "no start found a feasible point (" + Join(vals, ", ") + ")";
+  } else {
+    double spread = (hi - lo) / std::max(std::abs(lo), 1e-300);
+    res.converged = all_feasible && spread < kAgreement;
+    res.convergence = std::string(res.converged ? "converged: the starts agree within " : "NOT converged: the starts differ by ") +
+                      (all_feasible ? Num(100 * spread, 2) + " %" : "feasibility") + " (" + Join(vals, ", ") + ")" +
+                      (res.converged ? "" : "; the best is reported, raise --evaluations");
+  }
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;
+}
+
+std::vector<std::string> DesignOverrides(const SizingResult& r) {
+  const Scene& s = r.scene;
+  std::vector<std::pair<std::string, double>> kv = {
+      {"chamber.height", s.chamber.height},           {"chamber.diameter", s.chamber.diameter},
+      {"probe.shaft_diameter", s.probe.shaft_diameter}, {"probe.cone_diameter", s.probe.cone_diameter},
+      {"probe.neck_length", s.probe.neck_length},     {"probe.tip_length", s.probe.tip_length},
+      {"probe.shaft_length", s.probe.shaft_length},   {"cycle.target_fraction", s.cycle.target_fraction},
+      {"cycle.ER_S_max", s.cycle.ER_S_max},           {"cycle.target_depth", s.cycle.target_depth}};
+  std::vector<std::string> out;
+  for (const auto& [key, v] : kv) {
+    const ParamDef* p = FindParam(key);
+    BURROW_ASSERT(p, "design key missing from the parameter table");
+    out.push_back(key + "=" + FormatValue(v / p->to_si));
+  }
+  out.push_back("cycle.cycles=" + std::to_string(s.cycle.cycles));
+  return out;
 }
 
 }  // namespace burrow::calibration

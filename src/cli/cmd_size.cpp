@@ -1,5 +1,7 @@
 // burrow size: sizes a probe for a mission gravity and a target depth under a designer's limits.
+// Parses and prints only; the search and the whole-run limits are calibration/sizing.*.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -7,81 +9,189 @@
 #include "cli/commands.h"
 #include "common/error.h"
 #include "common/gravity.h"
+#include "common/output.h"
 #include "common/scene.h"
+#include "common/text.h"
 
 namespace burrow::cli {
+namespace {
+
+constexpr int kExitNoDesign = 3;  // the limits cannot be met (documented in docs/sweep.md)
+
+std::string Unit(const std::string& u) { return u == "-" ? "" : " " + u; }
+
+std::string BoxText(const calibration::SizingBox& box) {
+  std::vector<std::string> parts;
+  for (const auto& r : box.ranges)
+    parts.push_back(r.key + " " + FormatValue(r.lower) + ":" + FormatValue(r.upper) + Unit(r.unit) +
+                    (r.upper <= r.lower ? " (fixed)" : r.log ? " (log)" : ""));
+  return Join(parts, ", ");
+}
+
+nlohmann::json SizingJson(const calibration::SizingResult& r, const calibration::SizingSpec& spec, const Gravity& g,
+                          const std::string& gravity_text) {
+  nlohmann::json cons = nlohmann::json::array();
+  for (const auto& c : r.constraints)
+    cons.push_back({{"name", c.name}, {"unit", c.unit}, {"value", c.value}, {"limit", c.limit}, {"margin", c.margin},
+                    {"binding", c.binding}});
+  nlohmann::json box = nlohmann::json::array();
+  for (const auto& b : r.box.ranges)
+    box.push_back({{"key", b.key}, {"scene_key", b.scene_key}, {"unit", b.unit}, {"lower", b.lower}, {"upper", b.upper},
+                   {"log", b.log}});
+  nlohmann::json starts = nlohmann::json::array();
+  for (const auto& s : r.starts)
+    starts.push_back({{"seed", s.seed}, {"feasible", s.feasible}, {"objective", s.objective}, {"design", s.design},
+                      {"evaluations", s.evaluations}, {"full_runs", s.full_runs}, {"termination", s.termination}});
+  const auto& m = r.measures;
+  nlohmann::json j = {
+      {"feasible", r.feasible},
+      {"message", r.message},
+      {"limited_by", r.limited_by},
+      {"gravity", {{"input", gravity_text}, {"g", g.g}, {"N", g.N}}},
+      {"target_depth", spec.target_depth},
+      {"objective", spec.objective},
+      {"design", {{"shaft_diameter", r.shaft_diameter}, {"cone_diameter", r.cone_diameter},
+                  {"shaft_length", r.shaft_length}, {"target_fraction", r.target_fraction}, {"ER_S_max", r.ER_S_max},
+                  {"mass", m.mass}}},
+      {"run", {{"status", m.status}, {"cycles", m.cycles}, {"depth_reached", m.depth_reached}, {"energy", m.energy},
+               {"F_shaft_max", m.F_shaft_max}, {"F_shaft_max_cycle", m.F_shaft_cycle}, {"F_tip_max", m.F_tip_max},
+               {"F_tip_max_cycle", m.F_tip_cycle}, {"Q_T_max", m.Q_T_max}, {"ER_S_max_reached", m.ER_S_max_reached},
+               {"advance_first", m.advance_first}, {"advance_last", m.advance_last}, {"advance_mean", m.advance_mean}}},
+      {"constraints", cons},
+      {"box", box},
+      {"convergence", {{"converged", r.converged}, {"text", r.convergence}, {"starts", starts}}},
+      {"evaluations", r.evaluations},
+      {"full_runs", r.full_runs},
+      {"wall_time_s", r.wall_time_s}};
+  if (!g.body.empty()) j["gravity"]["body"] = g.body;
+  return j;
+}
+
+}  // namespace
 
 void AddSizeCommand(CLI::App& app) {
   struct Args {
-    std::string scene = "scenes/paper.toml", gravity = "earth", json;
-    std::vector<std::string> params;
+    std::string scene = "scenes/paper.toml", gravity, json, out;
+    std::vector<std::string> params, box;
     calibration::SizingSpec spec;
+    int starts = 2;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("size", "Size a probe for a mission gravity and target depth");
   cmd->footer(
       "Finds shaft diameter (neck, tip and cone keep their ratio), shaft length, SE target fraction and\n"
-      "shaft expansion limit that reach --depth with the least energy or the fewest cycles, within the\n"
-      "limits (0 = no limit), with NLopt COBYLA on the calibrated ROM. Example:\n"
-      "  burrow size --gravity moon --depth 1.0 --max-force 2000 --max-diameter 0.06 --objective energy");
+      "shaft expansion limit that reach --depth with the least energy or the fewest cycles. Every limit\n"
+      "(0 = none) is checked on the full ROM run to the depth: the largest force of every stage of every\n"
+      "cycle, the run's energy and cycles. Search: NLopt GN_ISRES over the box, then LN_COBYLA, from two\n"
+      "seeds side by side (they must agree). Exit status 3: NO DESIGN (the reason is printed).\n"
+      "Examples:\n"
+      "  burrow size --gravity moon --depth 1.0 --max-force 2000 --max-diameter 0.06 --objective cycles\n"
+      "  burrow size --gravity 3.71m/s2 --depth 3 --energy 500 --box shaft_diameter=0.02:0.1 --out out/mars");
   cmd->add_option("--scene", a->scene, "base scene (soil, closures; default scenes/paper.toml)");
   cmd->add_option("--params", a->params, "parameter files (default data/calibrated/wang2024.toml)");
-  cmd->add_option("--gravity", a->gravity, "mission gravity: body (moon, mars, ...), N (1/6) or m/s2 (3.71m/s2)");
+  cmd->add_option("--gravity", a->gravity, "mission gravity (required): body (moon, mars, ...), N (1/6, 0.38) or g (3.71m/s2)");
   cmd->add_option("--depth", a->spec.target_depth, "[m] cone-point depth to reach")->required();
   cmd->add_option("--objective", a->spec.objective, "energy (default) or cycles");
-  cmd->add_option("--max-force", a->spec.limits.max_force, "[N] largest actuator force");
-  cmd->add_option("--max-expansion", a->spec.limits.max_expansion, "[-] largest shaft expansion ratio");
+  cmd->add_option("--max-force", a->spec.limits.max_force, "[N] largest anchor force over the run");
+  cmd->add_option("--max-cone-force", a->spec.limits.max_cone_force, "[N] largest cone resistance over the run");
+  cmd->add_option("--max-expansion", a->spec.limits.max_expansion, "[-] largest shaft expansion ratio (caps ER_S_max)");
   cmd->add_option("--max-diameter", a->spec.limits.max_diameter, "[m] largest expanded shaft diameter");
   cmd->add_option("--max-mass", a->spec.limits.max_mass, "[kg] largest probe mass");
-  cmd->add_option("--energy", a->spec.limits.energy_budget, "[J] energy budget to the depth");
-  cmd->add_option("--max-cycles", a->spec.max_cycles, "give up beyond this many cycles (default 2000)");
-  cmd->add_option("--evaluations", a->spec.evaluations, "optimiser budget (default 300)");
-  cmd->add_option("--json", a->json, "result JSON ('-' for stdout)");
+  cmd->add_option("--energy", a->spec.limits.energy_budget, "[J] energy budget of the run to the depth");
+  cmd->add_option("--max-cycles", a->spec.max_cycles, "most cycles to the depth (default 2000)");
+  cmd->add_option("--box", a->box, "search box of a design variable: KEY=LO:HI (repeatable; keys shaft_diameter, "
+                                   "shaft_length, target_fraction, ER_S_max)");
+  cmd->add_option("--evaluations", a->spec.global_evaluations, "global (ISRES) evaluations per start (default 600)");
+  cmd->add_option("--local-evaluations", a->spec.local_evaluations, "local (COBYLA) evaluations per start (default 150)");
+  cmd->add_option("--starts", a->starts, "independent starts, seeds 1..N, run in parallel (default 2)");
+  cmd->add_option("--json", a->json, "sizing JSON ('-' for stdout)");
+  cmd->add_option("--out", a->out, "folder for design.toml (burrow run it), verification.json and sizing.json");
   cmd->callback([a]() {
+    // inputs, all checked before anything runs
+    if (Trim(a->gravity).empty())
+      throw InputError("size --gravity is missing: give the mission gravity as a body (moon, mars, ...), "
+                       "a multiple of 9.81 m/s2 (1/6, 0.38) or an acceleration (3.71m/s2)");
+    Gravity g = ParseGravity(a->gravity, "size --gravity");
+    std::string gravity_set = !g.body.empty()                                 ? "gravity.body=" + g.body
+                              : a->gravity.find("m/s") != std::string::npos ? "gravity.g=" + FormatValue(g.g)
+                                                                              : "gravity.N=" + FormatValue(g.N);
+    if (a->starts < 1 || a->starts > 8)
+      throw InputError("size --starts = " + std::to_string(a->starts) + ": must be in [1, 8]");
+    a->spec.seeds.clear();
+    for (int i = 1; i <= a->starts; ++i) a->spec.seeds.push_back(static_cast<unsigned>(i));
     std::vector<std::string> params = a->params;
     if (params.empty() && std::filesystem::exists("data/calibrated/wang2024.toml")) params = {"data/calibrated/wang2024.toml"};
-    Gravity g = ParseGravity(a->gravity, "--gravity");
-    LoadedScene l = LoadSceneWithParams(a->scene, params, {"gravity.N=" + FormatValue(g.N)});
+    LoadedScene l = LoadSceneWithParams(a->scene, params, {gravity_set});
+    a->spec.box = calibration::DefaultSizingBox(l.scene, a->spec.limits);
+    for (const auto& b : a->box) calibration::ApplyBoxOverride(a->spec.box, b, a->spec.limits);
+
     calibration::SizingResult r = calibration::SizeProbe(l.scene, a->spec);
-    nlohmann::json cons = nlohmann::json::array();
-    for (const auto& c : r.constraints)
-      cons.push_back({{"name", c.name}, {"value", c.value}, {"limit", c.limit}, {"margin", c.margin}, {"binding", c.binding}});
-    nlohmann::json j = {{"feasible", r.feasible}, {"message", r.message}, {"gravity", {{"g", g.g}, {"N", g.N}}},
-                        {"target_depth", a->spec.target_depth}, {"objective", a->spec.objective},
-                        {"design", {{"shaft_diameter", r.shaft_diameter}, {"cone_diameter", r.cone_diameter},
-                                    {"shaft_length", r.shaft_length}, {"target_fraction", r.target_fraction},
-                                    {"ER_S_max", r.ER_S_max}, {"mass", r.mass}}},
-                        {"advance_per_cycle", r.advance_per_cycle}, {"cycles", r.cycles}, {"energy", r.energy},
-                        {"constraints", cons}, {"evaluations", r.evaluations}};
-    if (r.feasible) j["verification"] = ToJson(r.verification);
+
+    // outputs: everything built before anything is written
+    nlohmann::json j = SizingJson(r, a->spec, g, a->gravity);
+    std::string design_toml;
+    if (r.feasible) {
+      std::vector<std::string> sets = {gravity_set};
+      for (const auto& s : calibration::DesignOverrides(r)) sets.push_back(s);
+      LoadedScene design = LoadSceneWithParams(a->scene, params, sets);
+      design_toml = "# sized by: burrow size --gravity " + a->gravity + " --depth " + FormatValue(a->spec.target_depth) +
+                    " (objective " + a->spec.objective + ")\n" + SceneToToml(design);
+      j["verification"] = ToJson(r.verification);
+    }
+    if (!a->out.empty()) {
+      EnsureDirectory(a->out);
+      if (r.feasible) {
+        WriteFileAtomic(a->out + "/design.toml", design_toml);
+        WriteJson(ToJson(r.verification), a->out + "/verification.json");
+      }
+      WriteJson(j, a->out + "/sizing.json");
+    }
     if (!a->json.empty()) WriteJson(j, a->json);
-    if (a->json == "-") return;
-    std::printf("sizing for N = %.4g (g = %.4g m/s2), depth %.3g m, objective %s (%ld evaluations)\n", g.N, g.g,
-                a->spec.target_depth, a->spec.objective.c_str(), r.evaluations);
-    std::printf("  design: shaft D_S = %.4f m, d_c = %.4f m, shaft length %.4f m, target fraction %.3f, ER_S_max %.3f,"
-                " mass %.3g kg\n", r.shaft_diameter, r.cone_diameter, r.shaft_length, r.target_fraction, r.ER_S_max, r.mass);
-    for (const auto& c : r.constraints)
-      std::printf("  %-14s value %-12.5g limit %-12.5g margin %+6.1f %%%s\n", c.name.c_str(), c.value, c.limit,
-                  100 * c.margin, c.binding ? "  (binding)" : "");
-    if (!r.feasible) {
-      std::printf("  NO DESIGN: %s\n", r.message.c_str());
+    if (a->json == "-") {
+      if (!r.feasible) {
+        std::fprintf(stderr, "burrow: NO DESIGN: %s\n", r.message.c_str());
+        std::fflush(stdout);
+        std::exit(kExitNoDesign);
+      }
       return;
     }
-    const RunSummary& v = r.verification;
-    std::printf("  reaches %.3f m in %d cycles, %.4g J (%.3g cm per cycle, %.4g J/m)\n", v.depth_reached, r.cycles,
-                r.energy, 100 * r.advance_per_cycle, v.energy_per_m);
-    std::printf("  first cycle:");
-    for (size_t i = 0; i < 6 && i < v.stages.size(); ++i)
-      std::printf(" %s %s (ER_S %.3f)", StageName(v.stages[i].stage), v.stages[i].end.c_str(), v.stages[i].ER_S_end);
-    // Table 2: forces and energies ~ N at fixed geometry; the 1 g equivalent tells how the design moves
-    std::printf("\n  Table 2 reading: at fixed geometry anchor forces and works scale with N, so this design needs\n"
-                "  F/N = %.4g N and W/N = %.4g J per cycle per unit N; a force limit F_max is met up to N = F_max/(F/N)%s,\n"
-                "  and at lower gravity the same limit leaves room for a larger anchor (more advance per cycle).\n",
-                std::max(v.F_S_r_target, v.F_Tcyl_r_target) / g.N, v.work.total() / std::max(1, r.cycles) / g.N,
-                a->spec.limits.max_force > 0
-                    ? (" = " + FormatValue(a->spec.limits.max_force / (std::max(v.F_S_r_target, v.F_Tcyl_r_target) / g.N))).c_str()
-                    : "");
-    for (const auto& b : r.at_bounds) std::printf("  note: %s is at the edge of the search box\n", b.c_str());
+
+    // the report
+    std::printf("gravity: --gravity %s read as %s: g = %.4g m/s2, N = %.4g\n", a->gravity.c_str(),
+                g.body.empty() ? "a number" : ("body " + g.body).c_str(), g.g, g.N);
+    std::printf("sizing to %.4g m, objective %s, search box: %s\n", a->spec.target_depth, a->spec.objective.c_str(),
+                BoxText(r.box).c_str());
+    std::printf("search: GN_ISRES + LN_COBYLA, %zu start(s), %ld evaluations (%ld full runs) in %.1f s; %s\n",
+                r.starts.size(), r.evaluations, r.full_runs, r.wall_time_s, r.convergence.c_str());
+    const auto& m = r.measures;
+    if (!r.feasible) {
+      std::printf("NO DESIGN: %s\n", r.message.c_str());
+      std::printf("  closest candidate: D_S = %.4f m, shaft length %.4f m, target fraction %.3f, ER_S_max %.3f\n",
+                  r.shaft_diameter, r.shaft_length, r.target_fraction, r.ER_S_max);
+      std::fflush(stdout);
+      std::exit(kExitNoDesign);
+    }
+    std::printf("design: shaft D_S = %.4f m, d_c = %.4f m, shaft length %.4f m, target fraction %.3f, ER_S_max %.3f,"
+                " mass %.3g kg\n", r.shaft_diameter, r.cone_diameter, r.shaft_length, r.target_fraction, r.ER_S_max, m.mass);
+    std::printf("limits over the whole run (%d cycles to %.4g m, every stage of every cycle):\n", m.cycles, m.depth_reached);
+    for (const auto& c : r.constraints) {
+      if (c.name == "depth") continue;
+      std::printf("  %-15s value %-11.5g limit %-11.5g %-3s margin %+6.1f %%%s\n", c.name.c_str(), c.value, c.limit,
+                  c.unit == "-" ? "" : c.unit.c_str(), 100 * c.margin, c.binding ? "  (binding)" : "");
+    }
+    std::printf("  forces reached: shaft anchor %.4g N (cycle %d), tip anchor %.4g N (cycle %d), cone resistance %.4g N\n",
+                m.F_shaft_max, m.F_shaft_cycle, m.F_tip_max, m.F_tip_cycle, m.Q_T_max);
+    std::printf("  reaches %.4g m in %d cycles with %.4g J (%.4g J/m); advance per cycle %.3g cm (first) to %.3g cm (last),"
+                " mean %.3g cm\n", m.depth_reached, m.cycles, m.energy, r.verification.energy_per_m, 100 * m.advance_first,
+                100 * m.advance_last, 100 * m.advance_mean);
+    std::printf("%s\n", r.limited_by.c_str());
+    // Table 2: forces scale with N at fixed geometry; the gravity up to which the force limit holds
+    if (a->spec.limits.max_force > 0)
+      std::printf("Table 2 reading: F_max/N = %.4g N, so at this design the force limit holds up to N = %.4g\n",
+                  m.F_max() / g.N, a->spec.limits.max_force / (m.F_max() / g.N));
+    if (!a->out.empty())
+      std::printf("wrote %s/design.toml (burrow run it), %s/verification.json, %s/sizing.json\n", a->out.c_str(),
+                  a->out.c_str(), a->out.c_str());
   });
 }
 
