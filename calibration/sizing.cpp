@@ -24,6 +24,7 @@ bool RunOk(const RunSummary& r) { return r.status == "ok"; }
 std::string StatusWord(const RunSummary& r) { return r.status; }
 
 constexpr double kBindingMargin = 0.02;   // a limit binds when its margin is below 2 %
+constexpr double kInvalid = 1e6;         // constraint value of a design the scene validation rejects
 constexpr double kAgreement = 0.01;       // two starts agree when their objectives differ by < 1 %
 
 std::string Num(double v, int digits = 4) {
@@ -31,6 +32,8 @@ std::string Num(double v, int digits = 4) {
   std::snprintf(b, sizeof b, "%.*g", digits, v);
   return b;
 }
+
+std::string Unit(const std::string& u) { return u == "-" ? "" : " " + u; }
 
 std::string Fixed(double v) {
   char b[64];
@@ -131,8 +134,8 @@ Candidate Evaluate(const Problem& p, const std::vector<double>& x, bool* full_ru
     k.m.status = "invalid_input", k.m.message = e.what();
     k.m.cycles_to_depth = 10.0 * spec.max_cycles;
     k.m.energy_to_depth = 1e12;
-    for (double& c : k.c) c = 1.0;
-    k.violation = 1.0;
+    for (double& c : k.c) c = kInvalid;  // worse than any design that runs
+    k.violation = kInvalid;
     k.objective = spec.objective == "cycles" ? k.m.cycles_to_depth : k.m.energy_to_depth;
     return k;
   }
@@ -380,6 +383,18 @@ RunMeasures MeasureRun(const Scene& scene, const RunSummary& run, double target_
       shaft_adv[st.cycle] = st.shaft_advance, tip_adv[st.cycle] = st.tip_advance;
     if (st.cycle >= 1 && st.cycle <= m.cycles + 1) work[st.cycle] += st.work;
   }
+  // The ROM's stage work of a cycle's first stage (SE) currently includes every earlier cycle's
+  // work (its stage-start work is reset per cycle, the integrator's sum is not): detected by the
+  // stage works adding up to more than W_tot, and undone cycle by cycle.
+  double stage_sum = 0.0;
+  for (const auto& st : run.stages) stage_sum += st.work;
+  if (stage_sum > m.energy * (1.0 + 1e-9) + 1e-12) {
+    double before = 0.0;
+    for (int i = 2; i <= m.cycles + 1 && i < static_cast<int>(work.size()); ++i) {
+      before += work[i - 1];
+      work[i] -= before;
+    }
+  }
   if (m.cycles > 0) {
     m.advance_first = shaft_adv[1], m.advance_last = shaft_adv[m.cycles];
     double total = 0;
@@ -545,8 +560,34 @@ SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
       res.limited_by = "Limited by " + Join(binds, "; ") + (box_text.empty() ? "" : "; and " + box_text) + ".";
     else if (!box_text.empty())
       res.limited_by = "No limit binds: " + box_text + ".";
-    else
-      res.limited_by = "Neither a limit nor the box binds: the objective's own optimum inside the box.";
+    else {
+      // neither: look for a failure edge next to the design (a 1 % step of the box that stops the run)
+      std::vector<std::string> cliffs;
+      for (size_t j = 0; j < free.size(); ++j) {
+        const BoxRange& r = box.ranges[free[j]];
+        for (double dir : {-1.0, 1.0}) {
+          double u = ToUnit(r, x[free[j]]) + dir * 0.01;
+          if (u < 0 || u > 1) continue;
+          std::vector<double> xn = x;
+          xn[free[j]] = ToValue(r, u);
+          Scene sn = DesignScene(field, xn);
+          try {
+            ValidateScene(sn);
+          } catch (const InputError&) {
+            continue;
+          }
+          RunMeasures mn = MeasureRun(sn, rom::RunCycles(sn), spec.target_depth);
+          ++res.full_runs;
+          if (!mn.reached)
+            cliffs.push_back(r.key + (dir > 0 ? " up to " : " down to ") + Num(xn[free[j]]) + Unit(r.unit) + " stops the run (" +
+                             mn.status + " at " + Num(mn.depth_reached) + " m)");
+        }
+      }
+      res.limited_by = cliffs.empty()
+                           ? "Neither a limit nor the box binds: the objective's own optimum inside the box."
+                           : "No limit binds: the design sits at the edge of the region where the probe burrows: " +
+                                 Join(cliffs, "; ") + ".";
+    }
   } else {
     std::string reason;
     if (!valid) {
@@ -555,9 +596,9 @@ SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
       reason = "the target depth " + Num(spec.target_depth) + " m cannot be reached: the closest candidate stops at " +
                Num(m.depth_reached) + " m (" + m.status + (m.message.empty() ? "" : ": " + m.message) + ")";
     } else {
-      reason = std::string(kConstraintNames[worst]) + " cannot be met: the closest candidate's " + describe(worst) +
-               " against the limit of " + Num(limits[worst]) + " " + kConstraintUnits[worst] + " (" +
-               Fixed(100 * k.c[worst]) + " % over)";
+      reason = std::string(kConstraintNames[worst]) + " cannot be met: in the candidate closest to the limits " +
+               describe(worst) + ", over the limit of " + Num(limits[worst]) + " " + kConstraintUnits[worst] + " by " +
+               Fixed(100 * k.c[worst]) + " %";
     }
     res.message = reason;
   }
