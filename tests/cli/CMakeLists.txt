@@ -10,3 +10,5 @@ add_dependencies(liggghts_test burrow)
 burrow_add_test(liggghts_round_trip_test SOURCES liggghts_round_trip_test.cpp LIBS nlohmann_json::nlohmann_json
                 LABELS asan_slow)
 add_dependencies(liggghts_round_trip_test burrow)
+burrow_add_test(size_cli_test SOURCES size_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(size_cli_test burrow)

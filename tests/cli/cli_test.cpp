@@ -314,26 +314,7 @@ TEST(Cli, SweepRejectsBadFiles) {
 }
 
 
-TEST(Cli, SizingFindsAFeasibleDesignOrSaysWhichLimitBinds) {
-  // the study's probe advances at 1 g: a depth of three of its cycles with a force limit it meets
-  // must come out feasible, and the verification run must reach the depth
-  Result ok = Burrow("size --gravity earth --depth 0.40 --max-force 4000 --objective cycles --json -");
-  ASSERT_EQ(ok.status, 0) << ok.err;
-  auto j = nlohmann::json::parse(ok.out);
-  EXPECT_TRUE(j["feasible"].get<bool>()) << j["message"];
-  EXPECT_GE(j["verification"]["depth_reached"].get<double>(), 0.40);
-  for (const auto& c : j["constraints"]) EXPECT_GE(c["margin"].get<double>(), -1e-3) << c["name"];
-  // impossible: 1 N of actuator force
-  Result no = Burrow("size --gravity mars --depth 0.5 --max-force 1 --json -");
-  ASSERT_EQ(no.status, 0) << no.err;
-  auto k = nlohmann::json::parse(no.out);
-  EXPECT_FALSE(k["feasible"].get<bool>());
-  EXPECT_THAT(k["message"].get<std::string>(), HasSubstr("max_force"));
-  // bad input
-  Result bad = Burrow("size --gravity mars --depth 0.1");
-  EXPECT_EQ(bad.status, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--depth = 0.1 m: must exceed"));
-}
+// burrow size: tests/cli/size_cli_test.cpp
 
 }  // namespace
 
