@@ -109,6 +109,7 @@ struct Problem {
   Candidate best, closest, closest_screened;
   std::vector<double> best_x, closest_x, closest_screened_x;
   bool have_closest_screened = false;
+  std::vector<std::pair<double, std::vector<double>>> feasible_pool;  // (objective, u) of feasible full runs
 
   std::vector<double> Values(const double* u) const {
     std::vector<double> x;
@@ -205,6 +206,7 @@ const Candidate& EvaluateCached(Problem& p, const double* u) {
     ++p.full_runs;
     if (k.violation <= 0.0 && (!p.have_feasible || k.objective < p.best.objective))
       p.best = k, p.best_x = x, p.have_feasible = true;
+    if (k.violation <= 0.0) p.feasible_pool.emplace_back(k.objective, uu);
     if (!p.have_closest || k.violation < p.closest.violation) p.closest = k, p.closest_x = x, p.have_closest = true;
   } else if (!p.have_closest_screened || k.violation < p.closest_screened.violation) {
     p.closest_screened = k, p.closest_screened_x = x, p.have_closest_screened = true;
@@ -257,33 +259,51 @@ SizingStart RunStart(const Scene& field, const SizingSpec& spec, const SizingBox
         // the tracked best points stay valid
       }
     }
-    // polish from the best feasible point (or the closest to feasibility)
-    const std::vector<double>* from = p.have_feasible ? &p.best_x : p.have_closest ? &p.closest_x : nullptr;
-    if (from && spec.local_evaluations > 0) {
-      for (unsigned i = 0; i < n; ++i) u[i] = ToUnit(box.ranges[free[i]], (*from)[free[i]]);
+    // polish: COBYLA from the global stage's best feasible points that lie apart (at most three,
+    // 0.15 of the box apart), or from the point closest to feasibility; the budget is shared
+    std::vector<std::vector<double>> seeds_u;
+    std::vector<std::pair<double, std::vector<double>>> pool = p.feasible_pool;
+    std::sort(pool.begin(), pool.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [f, uu] : pool) {
+      bool apart = true;
+      for (const auto& q : seeds_u) {
+        double d = 0;
+        for (unsigned i = 0; i < n; ++i) d = std::max(d, std::abs(q[i] - uu[i]));
+        apart = apart && d > 0.15;
+      }
+      if (apart) seeds_u.push_back(uu);
+      if (seeds_u.size() == 3) break;
+    }
+    if (seeds_u.empty() && p.have_closest) {
+      for (unsigned i = 0; i < n; ++i) u[i] = ToUnit(box.ranges[free[i]], p.closest_x[free[i]]);
+      seeds_u.push_back(u);
+    }
+    st.termination = seeds_u.empty() || spec.local_evaluations <= 0 ? "no local stage" : "";
+    for (size_t k = 0; k < seeds_u.size() && spec.local_evaluations > 0; ++k) {
+      u = seeds_u[k];
       nlopt::opt l(nlopt::LN_COBYLA, n);
       l.set_lower_bounds(std::vector<double>(n, 0.0));
       l.set_upper_bounds(std::vector<double>(n, 1.0));
       l.set_min_objective(ObjectiveFn, &p);
       l.add_inequality_mconstraint(ConstraintsFn, &p, tol);
-      l.set_maxeval(static_cast<int>(spec.local_evaluations));
+      l.set_maxeval(static_cast<int>(std::max(1L, spec.local_evaluations / static_cast<long>(seeds_u.size()))));
       l.set_xtol_abs(1e-4);
       l.set_ftol_rel(1e-6);
       std::vector<double> step(n);
       for (unsigned i = 0; i < n; ++i) step[i] = std::max(0.01, std::min(0.05, std::max(u[i], 1.0 - u[i]) * 0.5));
       l.set_initial_step(step);
       double f = 0;
+      std::string t;
       try {
         nlopt::result res = l.optimize(u, f);
-        st.termination = res == nlopt::MAXEVAL_REACHED ? "local budget used up"
-                         : res == nlopt::XTOL_REACHED  ? "local step below 1e-4 of the box"
-                         : res == nlopt::FTOL_REACHED  ? "local objective change below 1e-6"
-                                                       : "local stage ended (NLopt code " + std::to_string(int(res)) + ")";
+        t = res == nlopt::MAXEVAL_REACHED ? "budget used up"
+            : res == nlopt::XTOL_REACHED  ? "step below 1e-4 of the box"
+            : res == nlopt::FTOL_REACHED  ? "objective change below 1e-6"
+                                          : "NLopt code " + std::to_string(int(res));
       } catch (const std::exception& e) {
-        st.termination = std::string("local stage stopped: ") + e.what();
+        t = std::string("stopped: ") + e.what();
       }
-    } else {
-      st.termination = "no candidate to polish";
+      st.termination += (k ? "; " : "") + std::string("local ") + std::to_string(k + 1) + ": " + t;
     }
   }
   st.feasible = p.have_feasible;
