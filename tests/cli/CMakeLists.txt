@@ -14,3 +14,5 @@ burrow_add_test(liggghts_round_trip_test SOURCES liggghts_round_trip_test.cpp LI
 add_dependencies(liggghts_round_trip_test burrow)
 burrow_add_test(golden_test SOURCES golden_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(golden_test burrow)
+burrow_add_test(size_cli_test SOURCES size_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(size_cli_test burrow)
