@@ -11,6 +11,7 @@
 #include "cli/plot.h"
 #include "common/error.h"
 #include "common/output.h"
+#include "common/cycle_rules.h"
 #include "common/params.h"
 #include "common/scene.h"
 #include "common/soil_state.h"
@@ -162,7 +163,7 @@ void AddRunCommand(CLI::App& app) {
       rom::AnchorCurve shaft(s, rom::AnchorKind::Shaft, d.shaft_top, d.shaft_bot, g.R_S,
                              rom::AnchorTableMax(s.cycle.ER_S_max));
       rom::PenetrationForces ip = rom::PenetrationAt(s, s.ip.depth);
-      double peak = shaft.Force(s.rom.peak_expansion), target = s.cycle.target_fraction * peak;
+      double peak = rom::ShaftPeakForce(shaft, s.rom), target = ShaftAnchorTarget(s.cycle, peak);
       summary = {{"engine", "rom"},
                  {"gravity", {{"g", s.gravity.g}, {"N", s.gravity.N}}},
                  {"status", "targets_only"},

@@ -71,4 +71,8 @@ class AnchorCurve {
   std::vector<AnchorPoint> points_;
 };
 
+/// [N] F_S,r,peak: the shaft anchor's steady force of the constant-velocity expansion, its curve at
+/// rom.peak_expansion (the SE target is ShaftAnchorTarget of common/cycle_rules.h on it).
+inline double ShaftPeakForce(const AnchorCurve& shaft, const RomSpec& rom) { return shaft.Force(rom.peak_expansion); }
+
 }  // namespace burrow::rom

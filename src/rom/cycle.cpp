@@ -814,7 +814,7 @@ class CycleRun {
     // l = l_r (p0 / 1 kPa)^n_l at the shaft's mid-depth (1 kPa: the study's shaft stress at ~1 g)
     double p0_shaft = SoilStateAt(scene_.soil, scene_.gravity, 0.5 * (dep.shaft_top + dep.shaft_bot)).p0;
     c_.relaxation_length = scene_.rom.relaxation_length * std::pow(p0_shaft / 1e3, scene_.rom.relaxation_exponent);
-    double F_peak = c_.shaft.curve->Force(scene_.rom.peak_expansion);
+    double F_peak = ShaftPeakForce(*c_.shaft.curve, scene_.rom);
     double F_target = ShaftAnchorTarget(cy_, F_peak);
     // TPO and SR resistances at the ends of their ranges (the IP forces at the first cycle's depth)
     PenetrationForces at_start = cycle == 1 ? ip_ : PenetrationAt(scene_, c_.z_cone0);
