@@ -92,12 +92,9 @@ DemState InsertColumn(const DemModel& model, const BedSpec& bed) {
 double SpeedForImpactOverlap(const DemModel& model, double r, double overlap_ratio) {
   const double m = model.spec.grain.density * 4.0 / 3.0 * M_PI * r * r * r;
   const double delta = overlap_ratio * r;
-  // Hertz: delta_max^(5/2) = 15 m* v^2 / (16 E* sqrt(R*))  ->  v = sqrt(16 E* sqrt(R*) delta^(5/2) / (15 m*))
-  auto speed = [&](const ContactPair& c) {
-    return std::sqrt(16.0 * c.E_eff * std::sqrt(c.R_eff) * std::pow(delta, 2.5) / (15.0 * c.m_eff));
-  };
-  double v = speed(MakeContactPair(model.spec.grain, r, m, model.spec.grain, r, m));
-  if (model.n_walls() > 0) v = std::min(v, speed(MakeWallPair(model.spec.grain, r, m, model.spec.wall)));
+  const Material& grain = model.spec.grain;
+  double v = HertzImpactSpeed(MakeContactPair(grain, r, m, grain, r, m), delta);
+  if (model.n_walls() > 0) v = std::min(v, HertzImpactSpeed(MakeWallPair(grain, r, m, model.spec.wall), delta));
   return v;
 }
 
@@ -174,35 +171,61 @@ BedSummary SettleColumn(const DemModel& model, const BedSpec& bed, DemState& s, 
   return out;
 }
 
-std::vector<double> VerticalStressProfile(const DemModel& model, const DemState& s, double chamber_radius,
-                                          const std::vector<double>& z_levels) {
-  std::vector<double> sigma(z_levels.size(), 0.0);
+namespace {
+
+// the static force on j from contact (i, j): elastic Hertz normal + Mindlin spring (no dashpots)
+struct StaticContact {
+  double f[3];      // [N] force on j
+  double l[3];      // [m] branch vector x_j - x_i
+  double p[3];      // [m] contact point
+  double delta;     // [m] overlap
+};
+
+template <class Visit>
+void ForEachContact(const DemModel& model, const DemState& s, Visit&& fn) {
   const ContactList& c = s.contacts;
-  if (!c.valid) return sigma;
-  const double A = M_PI * chamber_radius * chamber_radius;
-  const PairConstants& pp = model.grain;
+  if (!c.valid || c.offset.size() != size_t(s.size()) + 1) return;
+  const ContactLaw law = MakeContactLaw(model.grain);
+  const bool tang = model.tangential && c.sx.size() == c.j.size();
   for (int i = 0; i < s.size(); ++i)
     for (int k = c.offset[i]; k < c.offset[i + 1]; ++k) {
       int j = c.j[k];
       double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i], dz = s.z[j] - s.z[i];
       double d = std::sqrt(dx * dx + dy * dy + dz * dz);
       double delta = s.radius[i] + s.radius[j] - d;
-      if (delta <= 0.0) continue;
-      // static contact force on j: Hertz elastic normal (damping ~ 0 at rest) + Mindlin spring
+      if (delta <= 0.0 || d <= 0.0) continue;
+      double n[3] = {dx / d, dy / d, dz / d};
       double R_eff = s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]);
-      double root = std::sqrt(R_eff * delta);
-      double Fn = 4.0 / 3.0 * pp.E_eff * root * delta;
-      double fz_j = Fn * dz / d;
-      if (model.tangential) fz_j += 8.0 * pp.G_eff * root * c.sz[k];  // force on i is -S_t xi
-      for (size_t q = 0; q < z_levels.size(); ++q) {
-        double zc = z_levels[q];
-        if (s.z[i] < zc && s.z[j] >= zc) sigma[q] += fz_j / A;
-        if (s.z[j] < zc && s.z[i] >= zc) sigma[q] -= fz_j / A;  // i is the upper one
+      const double xi[3] = {tang ? c.sx[k] : 0.0, tang ? c.sy[k] : 0.0, tang ? c.sz[k] : 0.0};
+      const ContactForce f_i = StaticContactForce(law, R_eff, n[0], n[1], n[2], delta, tang ? xi : nullptr);
+      StaticContact sc;
+      sc.delta = delta;
+      double arm = s.radius[i] - 0.5 * delta;
+      const double xs[3] = {s.x[i], s.y[i], s.z[i]}, ls[3] = {dx, dy, dz}, f_j[3] = {-f_i.fx, -f_i.fy, -f_i.fz};
+      for (int a = 0; a < 3; ++a) {
+        sc.f[a] = f_j[a];
+        sc.l[a] = ls[a];
+        sc.p[a] = xs[a] + arm * n[a];
       }
+      fn(i, j, sc);
     }
-  return sigma;
 }
 
+}  // namespace
+
+std::vector<double> VerticalStressProfile(const DemModel& model, const DemState& s, double chamber_radius,
+                                          const std::vector<double>& z_levels) {
+  std::vector<double> sigma(z_levels.size(), 0.0);
+  const double A = M_PI * chamber_radius * chamber_radius;
+  ForEachContact(model, s, [&](int i, int j, const StaticContact& c) {
+    for (size_t q = 0; q < z_levels.size(); ++q) {
+      double zc = z_levels[q];
+      if (s.z[i] < zc && s.z[j] >= zc) sigma[q] += c.f[2] / A;
+      if (s.z[j] < zc && s.z[i] >= zc) sigma[q] -= c.f[2] / A;  // i is the upper one
+    }
+  });
+  return sigma;
+}
 
 double MeanSphereVolume(double a, double b) {
   // E[pi/6 d^3] for d uniform in [a, b]
@@ -253,50 +276,6 @@ DemState InsertZones(const DemModel& model, const std::vector<PrmZone>& zones, d
   }
   return s;
 }
-
-namespace {
-
-// the static force on j from contact (i, j): elastic Hertz normal + Mindlin spring (no dashpots)
-struct StaticContact {
-  double f[3];      // [N] force on j
-  double l[3];      // [m] branch vector x_j - x_i
-  double p[3];      // [m] contact point
-  double delta;     // [m] overlap
-};
-
-template <class Visit>
-void ForEachContact(const DemModel& model, const DemState& s, Visit&& fn) {
-  const ContactList& c = s.contacts;
-  if (!c.valid || c.offset.size() != size_t(s.size()) + 1) return;
-  const PairConstants& pp = model.grain;
-  const bool tang = model.tangential && c.sx.size() == c.j.size();
-  for (int i = 0; i < s.size(); ++i)
-    for (int k = c.offset[i]; k < c.offset[i + 1]; ++k) {
-      int j = c.j[k];
-      double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i], dz = s.z[j] - s.z[i];
-      double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-      double delta = s.radius[i] + s.radius[j] - d;
-      if (delta <= 0.0 || d <= 0.0) continue;
-      double n[3] = {dx / d, dy / d, dz / d};
-      double R_eff = s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]);
-      double root = std::sqrt(R_eff * delta);
-      double Fn = 4.0 / 3.0 * pp.E_eff * root * delta;
-      StaticContact sc;
-      sc.delta = delta;
-      const double st = tang ? 8.0 * pp.G_eff * root : 0.0;  // force on i is -S_t xi
-      double xi[3] = {tang ? c.sx[k] : 0.0, tang ? c.sy[k] : 0.0, tang ? c.sz[k] : 0.0};
-      double arm = s.radius[i] - 0.5 * delta;
-      const double xs[3] = {s.x[i], s.y[i], s.z[i]}, ls[3] = {dx, dy, dz};
-      for (int a = 0; a < 3; ++a) {
-        sc.f[a] = Fn * n[a] + st * xi[a];
-        sc.l[a] = ls[a];
-        sc.p[a] = xs[a] + arm * n[a];
-      }
-      fn(i, j, sc);
-    }
-}
-
-}  // namespace
 
 BedMeasurement MeasureBed(const DemModel& model, const DemState& s, double Rc, const std::vector<PrmZone>& zones_in,
                           const MeasureOptions& opt) {
@@ -426,13 +405,14 @@ BedMeasurement MeasureBed(const DemModel& model, const DemState& s, double Rc, c
   out.rattler_fraction = n_core > 0 ? double(rattlers) / n_core : 0.0;
   const double V_slab = M_PI * Rw * Rw * dz;
   // the chamber wall: Hertz grain-wall normal force (R* = r, as the engine), radial stress per slab
-  const PairConstants& pw = model.wall;
+  const ContactLaw lw = MakeContactLaw(model.wall);
+  const CylinderWall chamber{0.0, 0.0, Rc};
   std::vector<double> wall_force(L, 0.0);
   for (int i = 0; i < N; ++i) {
-    double delta = s.radius[i] - (Rc - std::hypot(s.x[i], s.y[i]));
+    const double delta = CylinderOverlap(chamber, s.x[i], s.y[i], s.z[i], s.radius[i]).delta;
     if (delta > 0.0 && s.z[i] < h + s.radius[i]) {
       int q = std::clamp(int(s.z[i] / dz), 0, L - 1);
-      wall_force[q] += 4.0 / 3.0 * pw.E_eff * std::sqrt(s.radius[i] * delta) * delta;
+      wall_force[q] += HertzElasticForce(HertzStiffness(lw, s.radius[i], delta), delta);
     }
   }
   // weight above each level

@@ -9,6 +9,8 @@
 namespace burrow::dem {
 namespace {
 
+constexpr double kDampFactor = 1.8257418583505538;  // 2 sqrt(5/6): g_n, g_t
+
 double DampingRatio(double e) {
   double l = std::log(e);
   return l / std::sqrt(l * l + M_PI * M_PI);  // 0 for e = 1
@@ -59,26 +61,20 @@ ContactPair MakeWallPair(const Material& sphere, double R, double m, const Mater
   return c;
 }
 
-double HertzNormalForce(const ContactPair& c, double delta, double delta_dot) {
-  if (delta <= 0.0) return 0.0;
-  double root = std::sqrt(c.R_eff * delta);
-  double k_n = 4.0 / 3.0 * c.E_eff * root;
-  double S_n = 2.0 * c.E_eff * root;
-  double g_n = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(S_n * c.m_eff);
-  // a damped Hertz contact may pull at the end of unloading; a dry contact cannot
-  return std::max(0.0, k_n * delta + g_n * delta_dot);
-}
+PairConstants ConstantsOf(const ContactPair& c) { return PairConstants{c.E_eff, c.G_eff, c.beta, c.friction}; }
 
-double MindlinTangentialStiffness(const ContactPair& c, double delta) {
-  return delta <= 0.0 ? 0.0 : 8.0 * c.G_eff * std::sqrt(c.R_eff * delta);
-}
-
-double MindlinTangentialDamping(const ContactPair& c, double delta) {
-  return -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(MindlinTangentialStiffness(c, delta) * c.m_eff);
+ContactLaw MakeContactLaw(const PairConstants& c) {
+  const double st_sn = 4.0 * (c.G_eff / c.E_eff);
+  return ContactLaw{2.0 * c.E_eff, -kDampFactor * c.beta, st_sn, std::sqrt(st_sn), c.friction};
 }
 
 double HertzPeakOverlap(const ContactPair& c, double v) {
   return std::pow(15.0 * c.m_eff * v * v / (16.0 * c.E_eff * std::sqrt(c.R_eff)), 0.4);
+}
+
+double HertzImpactSpeed(const ContactPair& c, double delta) {
+  // delta_max^(5/2) = 15 m* v^2 / (16 E* sqrt(R*))  ->  v = sqrt(16 E* sqrt(R*) delta^(5/2) / (15 m*))
+  return std::sqrt(16.0 * c.E_eff * std::sqrt(c.R_eff) * std::pow(delta, 2.5) / (15.0 * c.m_eff));
 }
 
 double HertzContactDuration(const ContactPair& c, double v) {

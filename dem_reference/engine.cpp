@@ -12,89 +12,11 @@
 namespace burrow::dem {
 namespace {
 
-constexpr double kDampFactor = 1.8257418583505538;  // 2 sqrt(5/6), contact.h g_n, g_t
-
 // resize without shrinking; counts a capacity growth (an allocation)
 template <class T>
 void Fit(std::vector<T>& v, size_t n, std::int64_t& growth) {
   if (n > v.capacity()) ++growth;
   v.resize(n);
-}
-
-/// Result of one contact evaluation: force on the first body and its normal force magnitude.
-struct ContactOut {
-  double fx, fy, fz;
-};
-
-/// The constants of one contact kind in the form the kernel uses them (from PairConstants, once).
-struct Kernel {
-  double two_E;     ///< [Pa] 2 E*: S_n = 2 E* sqrt(R* delta)
-  double damp;      ///< [-] -2 sqrt(5/6) beta: g_n = damp sqrt(S_n m*)
-  double st_sn;     ///< [-] S_t / S_n = 4 G* / E*
-  double gt_gn;     ///< [-] g_t / g_n = sqrt(S_t / S_n): saves the third square root per contact
-  double friction;  ///< [-] mu
-};
-
-Kernel MakeKernel(const PairConstants& c) {
-  const double st_sn = 4.0 * (c.G_eff / c.E_eff);
-  return Kernel{2.0 * c.E_eff, -kDampFactor * c.beta, st_sn, std::sqrt(st_sn), c.friction};
-}
-
-// Hertz-Mindlin kernel (contact.h): n points from body 1 to body 2, delta > 0 the overlap,
-// (vrx, vry, vrz) the velocity of body 1's contact point relative to body 2's. Returns the force on
-// body 1 and updates the tangential displacement s (when kTangential).
-template <bool kTangential>
-[[gnu::always_inline]] inline ContactOut HertzMindlin(const Kernel& c, double R_eff, double m_eff, double nx,
-                                                      double ny, double nz, double delta, double vrx, double vry,
-                                                      double vrz, double dt, double* sx, double* sy, double* sz) {
-  double vn = vrx * nx + vry * ny + vrz * nz;  // overlap rate, > 0 approaching
-  double root = std::sqrt(R_eff * delta);
-  double S_n = c.two_E * root;
-  double g_n = c.damp * std::sqrt(S_n * m_eff);
-  double Fn = std::max(0.0, (2.0 / 3.0) * S_n * delta + g_n * vn);  // k_n delta + g_n delta_dot, no tension
-  ContactOut out{-Fn * nx, -Fn * ny, -Fn * nz};
-  if constexpr (kTangential) {
-    double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    // rotate the stored displacement into the current tangent plane, keeping its length
-    double s0x = *sx, s0y = *sy, s0z = *sz;
-    double len2 = s0x * s0x + s0y * s0y + s0z * s0z;
-    double sn = s0x * nx + s0y * ny + s0z * nz;
-    s0x -= sn * nx;
-    s0y -= sn * ny;
-    s0z -= sn * nz;
-    double plen2 = s0x * s0x + s0y * s0y + s0z * s0z;
-    if (plen2 > 0.0 && sn != 0.0) {
-      double k = std::sqrt(len2 / plen2);
-      s0x *= k;
-      s0y *= k;
-      s0z *= k;
-    }
-    s0x += vtx * dt;
-    s0y += vty * dt;
-    s0z += vtz * dt;
-    double S_t = c.st_sn * S_n;  // 8 G* sqrt(R* delta)
-    double g_t = c.gt_gn * g_n;  // -2 sqrt(5/6) beta sqrt(S_t m*)
-    double ftx = -S_t * s0x - g_t * vtx, fty = -S_t * s0y - g_t * vty, ftz = -S_t * s0z - g_t * vtz;
-    double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-    double limit = c.friction * Fn;
-    if (ft2 > limit * limit) {
-      // Coulomb: cap the force and set xi so that the spring gives the capped force
-      double k = ft2 > 0.0 ? limit / std::sqrt(ft2) : 0.0;
-      ftx *= k;
-      fty *= k;
-      ftz *= k;
-      s0x = -(ftx + g_t * vtx) / S_t;
-      s0y = -(fty + g_t * vty) / S_t;
-      s0z = -(ftz + g_t * vtz) / S_t;
-    }
-    *sx = s0x;
-    *sy = s0y;
-    *sz = s0z;
-    out.fx += ftx;
-    out.fy += fty;
-    out.fz += ftz;
-  }
-  return out;
 }
 
 // small scenes run on fewer threads: a parallel region costs more than a few hundred particles
@@ -371,7 +293,7 @@ struct PairInputs {
   const double *wx, *wy, *wz;
   const double *__restrict R, *__restrict m;
   double *__restrict sx, *__restrict sy, *__restrict sz;
-  Kernel pp;
+  ContactLaw pp;
   double dt;
 };
 
@@ -405,7 +327,7 @@ template <bool kRot, bool kTang>
   double R_eff = Ri * Rj / Rs;
   double mi = in.m[i], mj = in.m[j];
   double m_eff = mi * mj / (mi + mj);
-  ContactOut f = HertzMindlin<kTang>(in.pp, R_eff, m_eff, nx, ny, nz, delta, vrx, vry, vrz, in.dt, in.sx + k,
+  ContactForce f = HertzMindlin<kTang>(in.pp, R_eff, m_eff, nx, ny, nz, delta, vrx, vry, vrz, in.dt, in.sx + k,
                                      in.sy + k, in.sz + k);
   o.fx = f.fx, o.fy = f.fy, o.fz = f.fz;
   if constexpr (kRot) {
@@ -450,7 +372,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
   const int nb = ws.blocks;
   PairInputs in{s.x.data(),  s.y.data(),  s.z.data(),  s.vx.data(),          s.vy.data(),
                 s.vz.data(), s.wx.data(), s.wy.data(), s.wz.data(),          s.radius.data(),
-                s.mass.data(), s.contacts.sx.data(), s.contacts.sy.data(), s.contacts.sz.data(), MakeKernel(model.grain),
+                s.mass.data(), s.contacts.sx.data(), s.contacts.sy.data(), s.contacts.sz.data(), MakeContactLaw(model.grain),
                 kick ? model.dt : 0.0};
   double *__restrict pfx = ws.pfx.data(), *__restrict pfy = ws.pfy.data(), *__restrict pfz = ws.pfz.data();
   double *__restrict pcx = ws.pcx.data(), *__restrict pcy = ws.pcy.data(), *__restrict pcz = ws.pcz.data();
@@ -462,9 +384,9 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
   const double *__restrict x = s.x.data(), *__restrict y = s.y.data(), *__restrict z = s.z.data();
   const double *__restrict R = s.radius.data(), *__restrict m = s.mass.data();
   const double gx = model.spec.gravity[0], gy = model.spec.gravity[1], gz = model.spec.gravity[2];
-  const Kernel pw = MakeKernel(model.wall);
+  const ContactLaw pw = MakeContactLaw(model.wall);
   // the probe's parts (none without a driver): contacts after the walls, loads per (part, particle)
-  const Kernel pp = MakeKernel(model.probe);
+  const ContactLaw pp = MakeContactLaw(model.probe);
   const ProbePart* parts = ws.probe_parts;
   const int n_parts = ws.n_probe_parts;
   const bool probe_hist = model.probe_tangential;
@@ -547,21 +469,8 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
         }
         // walls
         for (int w = 0, nw_i = fi ? 0 : n_walls; w < nw_i; ++w) {
-          double nx, ny, nz, delta;  // n from the particle to the wall
-          if (w < n_planes) {
-            const PlaneWall& pl = planes[w];
-            double dist = (x[i] - pl.point[0]) * pl.normal[0] + (y[i] - pl.point[1]) * pl.normal[1] +
-                          (z[i] - pl.point[2]) * pl.normal[2];
-            delta = Ri - dist;
-            nx = -pl.normal[0], ny = -pl.normal[1], nz = -pl.normal[2];
-          } else {
-            const CylinderWall& cw = cyl[w - n_planes];
-            double dx = x[i] - cw.center_x, dy = y[i] - cw.center_y;
-            double rho = std::sqrt(dx * dx + dy * dy);
-            delta = Ri - (cw.radius - rho);
-            if (!(delta > 0.0) || rho == 0.0) delta = std::min(delta, 0.0);
-            nx = rho > 0.0 ? dx / rho : 1.0, ny = rho > 0.0 ? dy / rho : 0.0, nz = 0.0;
-          }
+          const WallOverlap wo = SphereWallOverlap(planes, n_planes, cyl, w, x[i], y[i], z[i], Ri);
+          const double delta = wo.delta, nx = wo.nx, ny = wo.ny, nz = wo.nz;  // n from the particle to the wall
           size_t h = size_t(w) * N + i;
           if (!(delta > 0.0)) {
             if constexpr (kWallTang) wsx[h] = wsy[h] = wsz[h] = 0.0;
@@ -576,7 +485,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
             vrz += li * (wx[i] * ny - wy[i] * nx);
           }
           // wall pair: R* = R, m* = m (contact.h MakeWallPair); the concave cylinder uses R too
-          ContactOut f =
+          ContactForce f =
               HertzMindlin<kWallTang>(pw, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt, wsx + h, wsy + h, wsz + h);
           Fx += f.fx, Fy += f.fy, Fz += f.fz;
           if constexpr (kRot) {
@@ -605,7 +514,7 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
               }
               size_t h = size_t(p) * N + i;
               // (at the set-up evaluation dt = 0: the history is read, not advanced, as for the walls)
-              ContactOut f = probe_hist ? HertzMindlin<true>(pp, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt,
+              ContactForce f = probe_hist ? HertzMindlin<true>(pp, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt,
                                                              psx + h, psy + h, psz + h)
                                         : HertzMindlin<false>(pp, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt,
                                                               nullptr, nullptr, nullptr);
@@ -1036,39 +945,30 @@ DemEnergy ComputeEnergy(const DemModel& model, const DemState& s) {
       e.angular_momentum[2] += I * s.wz[i];
     }
   }
-  // Hertz elastic energy 8/15 E* sqrt(R*) delta^5/2 and the Mindlin spring 1/2 S_t |xi|^2
-  auto elastic = [&](const PairConstants& c, double R_eff, double delta, const double* s3) {
-    double U = 8.0 / 15.0 * c.E_eff * std::sqrt(R_eff) * std::pow(delta, 2.5);
-    if (s3) U += 0.5 * 8.0 * c.G_eff * std::sqrt(R_eff * delta) * (s3[0] * s3[0] + s3[1] * s3[1] + s3[2] * s3[2]);
-    return U;
-  };
+  // Hertz elastic energy 8/15 E* sqrt(R*) delta^5/2 and the Mindlin spring 1/2 S_t |xi|^2 (contact.h)
+  const ContactLaw lg = MakeContactLaw(model.grain), lw = MakeContactLaw(model.wall);
   const ContactList& c = s.contacts;
+  const bool pt = model.tangential && c.sx.size() == c.j.size();
   for (int i = 0; c.valid && i < N; ++i)
     for (int k = c.offset[i]; k < c.offset[i + 1]; ++k) {
       int j = c.j[k];
       double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i], dz = s.z[j] - s.z[i];
       double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (delta <= 0) continue;
-      double hs[3] = {model.tangential ? c.sx[k] : 0, model.tangential ? c.sy[k] : 0, model.tangential ? c.sz[k] : 0};
-      e.elastic += elastic(model.grain, s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]), delta, hs);
+      const double xi[3] = {pt ? c.sx[k] : 0, pt ? c.sy[k] : 0, pt ? c.sz[k] : 0};
+      e.elastic += ContactElasticEnergy(lg, s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]), delta, xi);
     }
   const int np = int(model.spec.planes.size());
+  const bool wt = model.wall_tangential && c.wsx.size() == size_t(model.n_walls()) * N;
   for (int w = 0; w < model.n_walls(); ++w)
     for (int i = 0; i < N; ++i) {
-      double delta;
-      if (w < np) {
-        const PlaneWall& p = model.spec.planes[w];
-        delta = s.radius[i] - ((s.x[i] - p.point[0]) * p.normal[0] + (s.y[i] - p.point[1]) * p.normal[1] +
-                               (s.z[i] - p.point[2]) * p.normal[2]);
-      } else {
-        const CylinderWall& cw = model.spec.cylinders[w - np];
-        delta = s.radius[i] - (cw.radius - std::hypot(s.x[i] - cw.center_x, s.y[i] - cw.center_y));
-      }
-      if (delta <= 0) continue;
+      const double delta = SphereWallOverlap(model.spec.planes.data(), np, model.spec.cylinders.data(), w, s.x[i],
+                                             s.y[i], s.z[i], s.radius[i])
+                               .delta;
+      if (!(delta > 0)) continue;
       size_t h = size_t(w) * N + i;
-      bool wt = model.wall_tangential && c.wsx.size() == size_t(model.n_walls()) * N;
-      double hs[3] = {wt ? c.wsx[h] : 0, wt ? c.wsy[h] : 0, wt ? c.wsz[h] : 0};
-      e.elastic += elastic(model.wall, s.radius[i], delta, hs);
+      const double xi[3] = {wt ? c.wsx[h] : 0, wt ? c.wsy[h] : 0, wt ? c.wsz[h] : 0};
+      e.elastic += ContactElasticEnergy(lw, s.radius[i], delta, xi);
     }
   return e;
 }

@@ -12,8 +12,6 @@ namespace {
   throw InputError("dem." + field + " = " + FormatValue(v) + unit + ": " + rule);
 }
 
-PairConstants FromPair(const ContactPair& c) { return PairConstants{c.E_eff, c.G_eff, c.beta, c.friction}; }
-
 }  // namespace
 
 void ValidateDemSpec(const DemSpec& s) {
@@ -53,10 +51,10 @@ DemModel BuildDemModel(const DemSpec& spec) {
     for (double& c : p.normal) c /= len;
   }
   // R* and m* are per pair; a unit pair gives the shared E*, G*, beta, mu
-  m.grain = FromPair(MakeContactPair(spec.grain, 1.0, 1.0, spec.grain, 1.0, 1.0));
-  m.wall = FromPair(MakeWallPair(spec.grain, 1.0, 1.0, spec.wall));
+  m.grain = ConstantsOf(MakeContactPair(spec.grain, 1.0, 1.0, spec.grain, 1.0, 1.0));
+  m.wall = ConstantsOf(MakeWallPair(spec.grain, 1.0, 1.0, spec.wall));
   // the probe-soil friction is the probe's own (the study's mu_p), not a mixture with the grains'
-  m.probe = FromPair(MakeWallPair(spec.grain, 1.0, 1.0, spec.probe));
+  m.probe = ConstantsOf(MakeWallPair(spec.grain, 1.0, 1.0, spec.probe));
   m.probe.friction = spec.probe.friction;
   m.probe_tangential = m.probe.friction > 0.0;
   m.tangential = m.grain.friction > 0.0;

@@ -1,5 +1,5 @@
-// The immutable DEM model: a validated scene spec (materials, walls, gravity, options) and the
-// solver constants derived from it once (pair constants via contact.h, time step, skin, cell size).
+// The immutable DEM model: a validated scene spec (materials, walls of wall.h, gravity, options) and
+// the solver constants derived from it once (pair constants via contact.h, time step, skin, cell size).
 // MuJoCo-style split: DemModel (const) + DemState (plain data, particles.h) + DemWorkspace
 // (caller-owned scratch, engine.h).
 #pragma once
@@ -7,21 +7,9 @@
 #include <vector>
 
 #include "dem_reference/contact.h"
+#include "dem_reference/wall.h"
 
 namespace burrow::dem {
-
-/// An infinite plane wall; particles live on the side the normal points to.
-struct PlaneWall {
-  double point[3] = {0.0, 0.0, 0.0};   ///< [m] a point on the plane
-  double normal[3] = {0.0, 0.0, 1.0};  ///< [-] normal into the domain (normalised by BuildDemModel)
-};
-
-/// The inside of a vertical (z-axis) cylinder: the chamber. Particles live at rho < radius.
-struct CylinderWall {
-  double center_x = 0.0;  ///< [m] axis x
-  double center_y = 0.0;  ///< [m] axis y
-  double radius = 0.0;    ///< [m] inner radius (> 0)
-};
 
 /// The scene as a user describes it. Defaults are valid (tested).
 struct DemSpec {
@@ -52,15 +40,6 @@ struct DemSpec {
 
 /// Validates a spec; throws InputError naming the field, value with unit and the rule.
 void ValidateDemSpec(const DemSpec& spec);
-
-/// Constants shared by all contacts of one kind (particle-particle or particle-wall); R* and m*
-/// are per pair and are combined inline in the kernel.
-struct PairConstants {
-  double E_eff = 0.0;     ///< [Pa] E*
-  double G_eff = 0.0;     ///< [Pa] G*
-  double beta = 0.0;      ///< [-] damping ratio from restitution (<= 0)
-  double friction = 0.0;  ///< [-] Coulomb friction mu
-};
 
 struct DemModel {
   DemSpec spec;          ///< the validated spec (walls normalised)

@@ -87,5 +87,25 @@ TEST(Bed, SettledColumnStressIsHydrostaticAtTwoGravities) {
   for (int q = 0; q < 3; ++q) EXPECT_NEAR(shape[1][q] / shape[0][q], 1.0, 0.05) << q;
 }
 
+// the static stress comes from the contact law: two grains on a vertical line, overlapping by delta,
+// carry the elastic Hertz force 4/3 E* sqrt(R*) delta^3/2 across a level between their centres and
+// nothing across a level above both; 1e-12: the law evaluated in another order
+TEST(Bed, VerticalStressIsTheHertzForceOverTheArea) {
+  DemModel m = ColumnModel(9.81);
+  const double r = 1e-3, delta = 2e-6;
+  DemState s;
+  AddParticle(m, s, 0.0, 0.0, 2.0 * r, r);
+  AddParticle(m, s, 0.0, 0.0, 4.0 * r - delta, r);
+  DemWorkspace ws;
+  DemRunOptions o;
+  o.n_steps = 0;  // builds the contact list
+  ASSERT_EQ(DemAdvance(m, s, ws, o).status, DemStatus::kOk);
+  std::vector<double> sigma = VerticalStressProfile(m, s, kRc, {3.0 * r, 5.0 * r});
+  const double F = 4.0 / 3.0 * m.grain.E_eff * std::sqrt(0.5 * r) * std::pow(delta, 1.5);
+  const double expect = F / (M_PI * kRc * kRc);
+  EXPECT_NEAR(sigma[0], expect, 1e-12 * expect);
+  EXPECT_EQ(sigma[1], 0.0);
+}
+
 }  // namespace
 }  // namespace burrow::dem

@@ -81,9 +81,19 @@ DemSpec WithFloor(DemSpec s) {
   return s;
 }
 
-double PeakForce(const ContactPair& c, double v) {
-  return 4.0 / 3.0 * c.E_eff * std::sqrt(c.R_eff) * std::pow(HertzPeakOverlap(c, v), 1.5);
+// closed-form Hertz-Mindlin (contact.h's symbol table), independent of the engine's kernel:
+// normal force k_n delta + g_n delta_dot, tangential stiffness S_t and damping g_t
+double HertzForce(const ContactPair& c, double delta, double rate) {
+  double S_n = 2.0 * c.E_eff * std::sqrt(c.R_eff * delta);
+  return 4.0 / 3.0 * c.E_eff * std::sqrt(c.R_eff) * std::pow(delta, 1.5) -
+         2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(S_n * c.m_eff) * rate;
 }
+double MindlinStiffness(const ContactPair& c, double delta) { return 8.0 * c.G_eff * std::sqrt(c.R_eff * delta); }
+double MindlinDamping(const ContactPair& c, double delta) {
+  return -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(MindlinStiffness(c, delta) * c.m_eff);
+}
+
+double PeakForce(const ContactPair& c, double v) { return HertzForce(c, HertzPeakOverlap(c, v), 0.0); }
 
 TEST(DemSpec, DefaultsAreValidAndErrorsNameTheField) {
   EXPECT_NO_THROW(BuildDemModel(DemSpec{}));
@@ -114,7 +124,7 @@ TEST(DemSpec, DefaultsAreValidAndErrorsNameTheField) {
   EXPECT_TRUE(st.contacts.sx.empty());
 }
 
-// the engine's inline kernel is the contact.h law: initial force of an overlapping approaching pair
+// the engine applies the Hertz-Mindlin law (closed form above): initial force of an overlapping approaching pair
 // (n_steps = 0 evaluates the forces only, without advancing the history) and the tangential force
 // of a sliding pair: the dashpot g_t v_t at set-up, then S_t v_t dt + g_t v_t after one step at
 // the new overlap with the half-step v_t. The contact normal has tilted by n_x = -v_t dt / d, so the
@@ -133,7 +143,7 @@ TEST(DemEngine, KernelMatchesContactLaw) {
   DemRunOptions o;
   o.n_steps = 0;
   ASSERT_EQ(DemAdvance(m, s, ws, o).status, DemStatus::kOk);
-  double F = HertzNormalForce(c, delta, v);
+  double F = HertzForce(c, delta, v);
   EXPECT_NEAR(-s.fz[0], F, 1e-12 * F);
   EXPECT_NEAR(s.fz[1], F, 1e-12 * F);
   // tangential: x velocities +-v_t/2
@@ -143,14 +153,14 @@ TEST(DemEngine, KernelMatchesContactLaw) {
   AddParticle(m, t, 0, 0, 2 * kR - delta, kR, -0.5 * vt, 0, 0);
   DemWorkspace wt;
   ASSERT_EQ(DemAdvance(m, t, wt, o).status, DemStatus::kOk);
-  double F0 = MindlinTangentialDamping(c, delta) * vt;
+  double F0 = MindlinDamping(c, delta) * vt;
   EXPECT_NEAR(-t.fx[0], F0, 1e-12 * F0);
   o.n_steps = 1;
   ASSERT_EQ(DemAdvance(m, t, wt, o).status, DemStatus::kOk);
   double v_half = vt - m.dt * F0 / mass;  // relative velocity after the opening half kicks
   double d1 = 2 * kR - std::hypot(t.x[1] - t.x[0], t.z[1] - t.z[0]);  // the normal force opened it a bit
-  double Ft = (MindlinTangentialStiffness(c, d1) * m.dt + MindlinTangentialDamping(c, d1)) * v_half;
-  ASSERT_LT(Ft, 0.5 * HertzNormalForce(c, delta, 0.0));  // below the Coulomb cap
+  double Ft = (MindlinStiffness(c, d1) * m.dt + MindlinDamping(c, d1)) * v_half;
+  ASSERT_LT(Ft, 0.5 * HertzForce(c, delta, 0.0));  // below the Coulomb cap
   double n_x = (t.x[1] - t.x[0]) / (2 * kR - d1);
   double fn_x = -t.fz[0] * n_x;  // -F_n n_x on particle 0, with F_n ~ -f_z
   EXPECT_NEAR(-t.fx[0], Ft + fn_x, 1e-5 * Ft);
