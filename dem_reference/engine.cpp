@@ -328,7 +328,7 @@ template <bool kRot, bool kTang>
   double mi = in.m[i], mj = in.m[j];
   double m_eff = mi * mj / (mi + mj);
   ContactForce f = HertzMindlin<kTang>(in.pp, R_eff, m_eff, nx, ny, nz, delta, vrx, vry, vrz, in.dt, in.sx + k,
-                                     in.sy + k, in.sz + k);
+                                       in.sy + k, in.sz + k);
   o.fx = f.fx, o.fy = f.fy, o.fz = f.fz;
   if constexpr (kRot) {
     o.cx = ny * f.fz - nz * f.fy;
@@ -372,8 +372,8 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
   const int nb = ws.blocks;
   PairInputs in{s.x.data(),  s.y.data(),  s.z.data(),  s.vx.data(),          s.vy.data(),
                 s.vz.data(), s.wx.data(), s.wy.data(), s.wz.data(),          s.radius.data(),
-                s.mass.data(), s.contacts.sx.data(), s.contacts.sy.data(), s.contacts.sz.data(), MakeContactLaw(model.grain),
-                kick ? model.dt : 0.0};
+                s.mass.data(), s.contacts.sx.data(), s.contacts.sy.data(), s.contacts.sz.data(),
+                MakeContactLaw(model.grain), kick ? model.dt : 0.0};
   double *__restrict pfx = ws.pfx.data(), *__restrict pfy = ws.pfy.data(), *__restrict pfz = ws.pfz.data();
   double *__restrict pcx = ws.pcx.data(), *__restrict pcy = ws.pcy.data(), *__restrict pcz = ws.pcz.data();
   double *__restrict pd = ws.pdelta.data();

@@ -1,5 +1,5 @@
 // The DEM step loop: velocity Verlet over spheres with Hertz-Mindlin contacts (contact.h), analytic
-// walls (model.h), cell lists with a Verlet skin and OpenMP over particles.
+// walls (wall.h), cell lists with a Verlet skin and OpenMP over particles.
 //
 // One step (LAMMPS/LIGGGHTS order):
 //   v += dt/2 F/m (w += dt/2 T/I); x += dt v; rebuild the contact list if any particle moved more
