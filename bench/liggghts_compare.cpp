@@ -130,7 +130,9 @@ DemState LoadBed(const DemModel& m, const std::string& path) {
     double v[10];
     for (double& x : v) in >> x;
     AddParticle(m, s, v[0], v[1], v[2], v[3], v[4], v[5], v[6]);
-    s.wx[i] = v[7], s.wy[i] = v[8], s.wz[i] = v[9];
+    s.wx[i] = v[7];
+    s.wy[i] = v[8];
+    s.wz[i] = v[9];
   }
   if (!in) throw std::runtime_error("truncated bed file " + path);
   return s;
@@ -291,8 +293,10 @@ int Export(const std::string& dir, long steps) {
   Geometry g = Contacts(m, s);
   const double pad = 2e-3;
   LiggghtsBox box;
-  box.lo[0] = box.lo[1] = -kChamber - pad, box.hi[0] = box.hi[1] = kChamber + pad;
-  box.lo[2] = -pad, box.hi[2] = g.top + 10e-3;
+  box.lo[0] = box.lo[1] = -kChamber - pad;
+  box.hi[0] = box.hi[1] = kChamber + pad;
+  box.lo[2] = -pad;
+  box.hi[2] = g.top + 10e-3;
   std::ofstream(dir + "/bed.data") << LiggghtsDataFile(s, m.spec.grain.density, box, "burrow liggghts_compare bed");
   std::ofstream in(dir + "/in.bench");
   in << "# LIGGGHTS 3.8 deck written by burrow bench/liggghts_compare (export): the same bed, material,\n"

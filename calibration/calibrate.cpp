@@ -82,7 +82,10 @@ double NloptObjective(unsigned n, const double* x, double* /*grad*/, void* data)
     J = HUGE_VAL;  // counted as a failed evaluation by the objective's run statuses
   }
   if (!std::isfinite(J)) J = 1e30;
-  if (J < d->best) d->best = J, d->best_u = u;
+  if (J < d->best) {
+    d->best = J;
+    d->best_u = u;
+  }
   HistoryPoint h{d->objective->evaluations(), d->stage, J, d->best};
   d->history->push_back(h);
   if (*d->progress) (*d->progress)(h);
@@ -98,7 +101,8 @@ Sensitivity Analyse(Objective& objective, const ParameterSpace& space, const std
   Eigen::MatrixXd J(m, n);
   for (size_t j = 0; j < n; ++j) {
     std::vector<double> up = u, dn = u;
-    up[j] = std::min(1.0, u[j] + h), dn[j] = std::max(0.0, u[j] - h);
+    up[j] = std::min(1.0, u[j] + h);
+    dn[j] = std::max(0.0, u[j] - h);
     std::vector<double> ru = objective.ResidualVector(up), rd = objective.ResidualVector(dn);
     for (size_t i = 0; i < m; ++i) J(i, j) = (ru[i] - rd[i]) / (up[j] - dn[j]);
   }

@@ -75,14 +75,19 @@ std::vector<Residual> Objective::Residuals(const std::vector<double>& u) {
     const RunSummary& run = runs_[o.gravity];
     double N = gravities_[o.gravity];
     Residual res;
-    res.id = o.obs->id, res.quantity = o.obs->quantity, res.N = N, res.published = o.obs->PublishedText();
+    res.id = o.obs->id;
+    res.quantity = o.obs->quantity;
+    res.N = N;
+    res.published = o.obs->PublishedText();
     res.model = std::numeric_limits<double>::quiet_NaN();
     bool failed = run.status != RunStatus::Ok;
     if (o.obs->kind == Observation::Kind::Category) {
       auto cat = ModelCategory(run, o.obs->quantity);
       if (cat) {
         Comparison c = Compare(*o.obs, *cat, N);
-        res.model_text = *cat, res.rel_error = c.rel_error, res.within = c.within;
+        res.model_text = *cat;
+        res.rel_error = c.rel_error;
+        res.within = c.within;
         res.r = CategoryMargin(run, scenes_[o.gravity], o.obs->quantity, o.obs->category) / o.sigma;
       } else {
         failed = true;
@@ -91,7 +96,10 @@ std::vector<Residual> Objective::Residuals(const std::vector<double>& u) {
       auto m = ModelValue(run, o.obs->quantity);
       if (m && std::isfinite(*m)) {
         Comparison c = Compare(*o.obs, *m, N);
-        res.model = *m, res.model_text = FormatValue(*m), res.rel_error = c.rel_error, res.within = c.within;
+        res.model = *m;
+        res.model_text = FormatValue(*m);
+        res.rel_error = c.rel_error;
+        res.within = c.within;
         double scale = o.obs->kind == Observation::Kind::Value ? std::abs(o.obs->value)
                        : std::isfinite(o.obs->lo) && std::isfinite(o.obs->hi)
                            ? 0.5 * std::abs(o.obs->lo + o.obs->hi)

@@ -131,7 +131,8 @@ Candidate Evaluate(const Problem& p, const std::vector<double>& x, bool* full_ru
   try {
     ValidateScene(s);
   } catch (const InputError& e) {
-    k.m.status = "invalid_input", k.m.message = e.what();
+    k.m.status = "invalid_input";
+    k.m.message = e.what();
     k.m.cycles_to_depth = 10.0 * spec.max_cycles;
     k.m.energy_to_depth = 1e12;
     for (double& c : k.c) c = kInvalid;  // worse than any design that runs
@@ -203,12 +204,21 @@ const Candidate& EvaluateCached(Problem& p, const double* u) {
   const Candidate& k = p.last;
   if (full) {
     ++p.full_runs;
-    if (k.violation <= 0.0 && (!p.have_feasible || k.objective < p.best.objective))
-      p.best = k, p.best_x = x, p.have_feasible = true;
+    if (k.violation <= 0.0 && (!p.have_feasible || k.objective < p.best.objective)) {
+      p.best = k;
+      p.best_x = x;
+      p.have_feasible = true;
+    }
     if (k.violation <= 0.0) p.feasible_pool.emplace_back(k.objective, uu);
-    if (!p.have_closest || k.violation < p.closest.violation) p.closest = k, p.closest_x = x, p.have_closest = true;
+    if (!p.have_closest || k.violation < p.closest.violation) {
+      p.closest = k;
+      p.closest_x = x;
+      p.have_closest = true;
+    }
   } else if (!p.have_closest_screened || k.violation < p.closest_screened.violation) {
-    p.closest_screened = k, p.closest_screened_x = x, p.have_closest_screened = true;
+    p.closest_screened = k;
+    p.closest_screened_x = x;
+    p.have_closest_screened = true;
   }
   return p.last;
 }
@@ -226,7 +236,11 @@ void ConstraintsFn(unsigned m, double* result, unsigned, const double* u, double
 SizingStart RunStart(const Scene& field, const SizingSpec& spec, const SizingBox& box, const std::vector<int>& free,
                      double depth_to_go, unsigned seed, Problem* out) {
   Problem& p = *out;
-  p.field = &field, p.spec = &spec, p.box = &box, p.free = free, p.depth_to_go = depth_to_go;
+  p.field = &field;
+  p.spec = &spec;
+  p.box = &box;
+  p.free = free;
+  p.depth_to_go = depth_to_go;
   SizingStart st;
   st.seed = seed;
   unsigned n = static_cast<unsigned>(free.size());
@@ -306,9 +320,16 @@ SizingStart RunStart(const Scene& field, const SizingSpec& spec, const SizingBox
     }
   }
   st.feasible = p.have_feasible;
-  if (p.have_feasible) st.objective = p.best.objective, st.design = p.best_x;
-  else if (p.have_closest) st.objective = p.closest.objective, st.design = p.closest_x;
-  st.evaluations = p.evals, st.full_runs = p.full_runs;
+  if (p.have_feasible) {
+    st.objective = p.best.objective;
+    st.design = p.best_x;
+  }
+  else if (p.have_closest) {
+    st.objective = p.closest.objective;
+    st.design = p.closest_x;
+  }
+  st.evaluations = p.evals;
+  st.full_runs = p.full_runs;
   return st;
 }
 
@@ -373,7 +394,8 @@ void ApplyBoxOverride(SizingBox& box, const std::string& text, const SizingLimit
   if (r->key == "ER_S_max" && limits.max_expansion > 0 && hi > limits.max_expansion)
     throw InputError("size --box ER_S_max = " + FormatValue(lo) + ":" + FormatValue(hi) + ": HI must not exceed --max-expansion = " +
                      FormatValue(limits.max_expansion));
-  r->lower = lo, r->upper = hi;
+  r->lower = lo;
+  r->upper = hi;
 }
 
 RunMeasures MeasureRun(const Scene& scene, const RunSummary& run, double target_depth) {
@@ -389,8 +411,10 @@ RunMeasures MeasureRun(const Scene& scene, const RunSummary& run, double target_
   m.mass = g.mass_shaft + g.mass_tip;
   m.D_expanded = scene.probe.shaft_diameter * (1.0 + scene.cycle.ER_S_max);
   // the largest forces over every stage of every cycle (the first cycle's targets included)
-  m.F_shaft_max = run.F_S_r_target, m.F_shaft_cycle = 1;
-  m.F_tip_max = run.F_Tcyl_r_target, m.F_tip_cycle = 1;
+  m.F_shaft_max = run.F_S_r_target;
+  m.F_shaft_cycle = 1;
+  m.F_tip_max = run.F_Tcyl_r_target;
+  m.F_tip_cycle = 1;
   m.Q_T_max = run.ip.Q_T_end;
   std::vector<double> shaft_adv(m.cycles + 1, 0.0), tip_adv(m.cycles + 1, 0.0), work(m.cycles + 2, 0.0);
   for (const auto& st : run.stages) {
@@ -398,12 +422,15 @@ RunMeasures MeasureRun(const Scene& scene, const RunSummary& run, double target_
     if (st.F_Tcyl_r_end > m.F_tip_max) m.F_tip_max = st.F_Tcyl_r_end, m.F_tip_cycle = st.cycle;
     m.Q_T_max = std::max(m.Q_T_max, st.Q_T_end);
     m.ER_S_max_reached = std::max(m.ER_S_max_reached, st.ER_S_end);
-    if (st.cycle >= 1 && st.cycle <= m.cycles && st.stage == Stage::TAC)
-      shaft_adv[st.cycle] = st.shaft_advance, tip_adv[st.cycle] = st.tip_advance;
+    if (st.cycle >= 1 && st.cycle <= m.cycles && st.stage == Stage::TAC) {
+      shaft_adv[st.cycle] = st.shaft_advance;
+      tip_adv[st.cycle] = st.tip_advance;
+    }
     if (st.cycle >= 1 && st.cycle <= m.cycles + 1) work[st.cycle] += st.work;
   }
   if (m.cycles > 0) {
-    m.advance_first = shaft_adv[1], m.advance_last = shaft_adv[m.cycles];
+    m.advance_first = shaft_adv[1];
+    m.advance_last = shaft_adv[m.cycles];
     double total = 0;
     for (int i = 1; i <= m.cycles; ++i) total += shaft_adv[i];
     m.advance_mean = total / m.cycles;
@@ -493,19 +520,26 @@ SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
   } else {
     const Candidate* c = nullptr;
     for (auto& p : problems) {
-      if (p.have_closest && (!c || p.closest.violation < c->violation)) c = &p.closest, x = p.closest_x;
+      if (p.have_closest && (!c || p.closest.violation < c->violation)) {
+        c = &p.closest;
+        x = p.closest_x;
+      }
     }
     if (!c)
       for (auto& p : problems)
-        if (p.have_closest_screened && (!c || p.closest_screened.violation < c->violation))
-          c = &p.closest_screened, x = p.closest_screened_x;
+        if (p.have_closest_screened && (!c || p.closest_screened.violation < c->violation)) {
+          c = &p.closest_screened;
+          x = p.closest_screened_x;
+        }
     if (!c) x = {box.ranges[0].lower, box.ranges[1].lower, box.ranges[2].lower, box.ranges[3].lower};
   }
 
   // the verification: the full run of the chosen design (the same run the search judged)
   res.scene = DesignScene(field, x);
-  res.shaft_diameter = res.scene.probe.shaft_diameter, res.cone_diameter = res.scene.probe.cone_diameter;
-  res.shaft_length = res.scene.probe.shaft_length, res.target_fraction = res.scene.cycle.target_fraction;
+  res.shaft_diameter = res.scene.probe.shaft_diameter;
+  res.cone_diameter = res.scene.probe.cone_diameter;
+  res.shaft_length = res.scene.probe.shaft_length;
+  res.target_fraction = res.scene.cycle.target_fraction;
   res.ER_S_max = res.scene.cycle.ER_S_max;
   bool valid = true;
   try {
@@ -617,7 +651,10 @@ SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
   for (const auto& s : starts) {
     vals.push_back("seed " + std::to_string(s.seed) + ": " + (s.feasible ? ObjectiveText(spec.objective, s.objective) : "no feasible point"));
     all_feasible = all_feasible && s.feasible;
-    if (s.feasible) lo = std::min(lo, s.objective), hi = std::max(hi, s.objective);
+    if (s.feasible) {
+      lo = std::min(lo, s.objective);
+      hi = std::max(hi, s.objective);
+    }
   }
   if (starts.size() < 2) {
     res.converged = false;

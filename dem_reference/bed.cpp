@@ -105,7 +105,9 @@ int CapSpeeds(DemState& s, double cap) {
     double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];
     if (v2 > cap2) {
       double f = cap / std::sqrt(v2);
-      s.vx[i] *= f, s.vy[i] *= f, s.vz[i] *= f;
+      s.vx[i] *= f;
+      s.vy[i] *= f;
+      s.vz[i] *= f;
       ++slowed;
     }
   }
@@ -383,7 +385,9 @@ BedMeasurement MeasureBed(const DemModel& model, const DemState& s, double Rc, c
     out.max_overlap_ratio = std::max(out.max_overlap_ratio, ratio);
     if (std::hypot(c.p[0], c.p[1]) <= Rw && c.p[2] >= 0.0 && c.p[2] < h) {
       int q = std::min(L - 1, int(c.p[2] / dz));
-      sxx[q] += c.f[0] * c.l[0], syy[q] += c.f[1] * c.l[1], szz[q] += c.f[2] * c.l[2];
+      sxx[q] += c.f[0] * c.l[0];
+      syy[q] += c.f[1] * c.l[1];
+      szz[q] += c.f[2] * c.l[2];
     }
     for (int q = 0; q < L; ++q) {
       double zc = out.levels[q].z;
@@ -428,7 +432,8 @@ BedMeasurement MeasureBed(const DemModel& model, const DemState& s, double Rc, c
   }
   double k0 = 0.0, k0w = 0.0;
   int nk = 0, nkw = 0;
-  out.stress_ratio_min = 1e300, out.stress_ratio_max = -1e300;
+  out.stress_ratio_min = 1e300;
+  out.stress_ratio_max = -1e300;
   for (const auto& lv : out.levels) {
     if (lv.z < 0.25 * h || lv.z > 0.75 * h) continue;
     if (lv.sigma_v > 0.0) k0 += lv.sigma_h / lv.sigma_v, ++nk;

@@ -194,7 +194,8 @@ bool DecodeBed(const std::string& b, BedFileKind kind, std::uint64_t key, const 
   if (s.forces_valid && (s.fx.size() != N || s.fy.size() != N || s.fz.size() != N))
     return fail("inconsistent force arrays");
   bed.phase = phase;
-  bed.settled[0] = s0 != 0, bed.settled[1] = s1 != 0;
+  bed.settled[0] = s0 != 0;
+  bed.settled[1] = s1 != 0;
   *out = std::move(bed);
   return true;
 }

@@ -42,7 +42,9 @@ double DemCycleMachine::OscillationVelocity(double t_in_stage) const {
 
 AnchorServo DemCycleMachine::Servo(bool shaft, double F_app) const {
   AnchorServo s;
-  s.on = true, s.mass = shaft ? setup_.shaft_mass : setup_.tip_mass, s.damping = setup_.servo_damping;
+  s.on = true;
+  s.mass = shaft ? setup_.shaft_mass : setup_.tip_mass;
+  s.damping = setup_.servo_damping;
   s.F_app = F_app;
   return s;
 }
@@ -162,8 +164,11 @@ bool DemCycleMachine::Loads(double t, double dt, const std::vector<PartLoad>& lo
   }
   if (dt > 0.0) {
     const double a = setup_.filter_time > 0.0 ? dt / (setup_.filter_time + dt) : 1.0;
-    f_.F_S += a * (F_S - f_.F_S), f_.F_T += a * (F_T - f_.F_T);
-    f_.Q_T += a * (Q_T - f_.Q_T), f_.Q_S += a * (Q_S - f_.Q_S), f_.F_x += a * (F_x - f_.F_x);
+    f_.F_S += a * (F_S - f_.F_S);
+    f_.F_T += a * (F_T - f_.F_T);
+    f_.Q_T += a * (Q_T - f_.Q_T);
+    f_.Q_S += a * (Q_S - f_.Q_S);
+    f_.F_x += a * (F_x - f_.F_x);
   }
   if (dt <= 0.0) return true;
   ++steps_;
@@ -181,11 +186,20 @@ bool DemCycleMachine::Loads(double t, double dt, const std::vector<PartLoad>& lo
   AddWorks(works_, WorkRates(stage_, power), dt);
   if (setup_.record_every > 0 && (steps_ - 1) % setup_.record_every == 0) {
     DemCycleSample s;
-    s.t = t - t0_, s.stage = stage_;
-    s.ER_S = p.u_S / setup_.dims.shaft_radius, s.ER_T = p.u_T / setup_.dims.cone_radius;
-    s.v_S = v_S, s.v_T = v_T;
-    s.z_tip = surface_ - p.z_cone_point, s.z_shaft = surface_ - p.z_shaft_bottom, s.x_cone = p.x_cone;
-    s.F_S_r = f_.F_S, s.F_Tcyl_r = f_.F_T, s.Q_T = f_.Q_T, s.Q_S = f_.Q_S, s.F_x = f_.F_x;
+    s.t = t - t0_;
+    s.stage = stage_;
+    s.ER_S = p.u_S / setup_.dims.shaft_radius;
+    s.ER_T = p.u_T / setup_.dims.cone_radius;
+    s.v_S = v_S;
+    s.v_T = v_T;
+    s.z_tip = surface_ - p.z_cone_point;
+    s.z_shaft = surface_ - p.z_shaft_bottom;
+    s.x_cone = p.x_cone;
+    s.F_S_r = f_.F_S;
+    s.F_Tcyl_r = f_.F_T;
+    s.Q_T = f_.Q_T;
+    s.Q_S = f_.Q_S;
+    s.F_x = f_.F_x;
     s.W_tot = works_.total();
     samples_.push_back(s);
   }
@@ -250,7 +264,10 @@ class PeakDriver : public ProbeDriver {
   bool Loads(double t, double dt, const std::vector<PartLoad>& loads) override {
     probe_.Loads(t, dt, loads);
     double F = loads[size_t(slot_)].f_radial;
-    if (!started_ || dt <= 0.0) F_ = F, started_ = true;
+    if (!started_ || dt <= 0.0) {
+      F_ = F;
+      started_ = true;
+    }
     else F_ += (tau_ > 0 ? dt / (tau_ + dt) : 1.0) * (F - F_);
     double ER = probe_.pose().u_S / R_S_;
     if (dt > 0.0) {
@@ -303,7 +320,8 @@ ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorksp
   o.threads = threads;
   o.probe = &drv;
   o.n_steps = std::int64_t(std::ceil(ER_end * d.shaft_radius / velocity / model.dt)) + 10;
-  state.forces_valid = false, state.contacts.valid = false;
+  state.forces_valid = false;
+  state.contacts.valid = false;
   DemSummary r = DemAdvance(model, state, ws, o);
   drv.out.steps = r.steps;
   // grains jammed against the chamber wall reach the overlap limit before the force is steady: the
@@ -322,8 +340,10 @@ std::string OverlapReport(const DemState& s, const std::vector<ProbePart>& parts
     for (int i = 0; i < s.size(); ++i) {
       PartContact pc;
       const size_t k = size_t(i);
-      if (SpherePartContact(part, s.x[k], s.y[k], s.z[k], s.radius[k], pc) && pc.delta / s.radius[k] > worst)
-        worst = pc.delta / s.radius[k], z = s.z[k];
+      if (SpherePartContact(part, s.x[k], s.y[k], s.z[k], s.radius[k], pc) && pc.delta / s.radius[k] > worst) {
+        worst = pc.delta / s.radius[k];
+        z = s.z[k];
+      }
     }
     std::snprintf(buf, sizeof buf, "%s%s %.4f at z %.4f m", out.empty() ? "" : "; ", ProbePartName(part.kind), worst, z);
     out += buf;
@@ -349,13 +369,25 @@ void RemoveParticles(DemState& s, const std::vector<char>& remove) {
   const bool rot = !s.wx.empty();
   for (size_t i = 0; i < remove.size(); ++i) {
     if (remove[i]) continue;
-    s.x[k] = s.x[i], s.y[k] = s.y[i], s.z[k] = s.z[i];
-    s.vx[k] = s.vx[i], s.vy[k] = s.vy[i], s.vz[k] = s.vz[i];
-    s.fx[k] = s.fx[i], s.fy[k] = s.fy[i], s.fz[k] = s.fz[i];
-    s.radius[k] = s.radius[i], s.mass[k] = s.mass[i], s.id[k] = s.id[i];
+    s.x[k] = s.x[i];
+    s.y[k] = s.y[i];
+    s.z[k] = s.z[i];
+    s.vx[k] = s.vx[i];
+    s.vy[k] = s.vy[i];
+    s.vz[k] = s.vz[i];
+    s.fx[k] = s.fx[i];
+    s.fy[k] = s.fy[i];
+    s.fz[k] = s.fz[i];
+    s.radius[k] = s.radius[i];
+    s.mass[k] = s.mass[i];
+    s.id[k] = s.id[i];
     if (rot) {
-      s.wx[k] = s.wx[i], s.wy[k] = s.wy[i], s.wz[k] = s.wz[i];
-      s.tx[k] = s.tx[i], s.ty[k] = s.ty[i], s.tz[k] = s.tz[i];
+      s.wx[k] = s.wx[i];
+      s.wy[k] = s.wy[i];
+      s.wz[k] = s.wz[i];
+      s.tx[k] = s.tx[i];
+      s.ty[k] = s.ty[i];
+      s.tz[k] = s.tz[i];
     }
     ++k;
   }

@@ -435,9 +435,12 @@ bool CycleStage(Context& c) {
   }
 
   DemCycleSetup cs;
-  cs.dims = c.dims, cs.pose0 = c.pose, cs.pose0.x_cone = 0.0;
+  cs.dims = c.dims;
+  cs.pose0 = c.pose;
+  cs.pose0.x_cone = 0.0;
   cs.cycle = sc.cycle;
-  cs.probe_friction = sc.probe.friction, cs.soil_friction = sc.soil.friction;
+  cs.probe_friction = sc.probe.friction;
+  cs.soil_friction = sc.soil.friction;
   cs.shaft_mass = sc.probe.density * M_PI * c.dims.shaft_radius * c.dims.shaft_radius * c.dims.shaft_length;
   cs.tip_mass = sc.probe.density * M_PI * c.dims.cone_radius * c.dims.cone_radius * c.dims.tip_length;
   cs.servo_damping = sc.dem.servo_damping;
@@ -476,7 +479,8 @@ bool CycleStage(Context& c) {
   RunSummary& out = res.summary;
   out.engine = "dem";
   out.gravity = sc.gravity;
-  out.status = m.status(), out.message = m.message();
+  out.status = m.status();
+  out.message = m.message();
   if (!m.finished()) {
     out.status = c.stopped ? kInterrupted : kDemFailure;
     out.message = c.stopped ? "interrupted (SIGINT/SIGTERM) in " + std::string(StageName(m.stage()))
@@ -484,7 +488,9 @@ bool CycleStage(Context& c) {
                                   "; largest overlaps / radius: " + OverlapReport(st, m.probe().parts());
   }
   out.ip = c.ip;
-  out.F_S_r_peak = peak.F_peak, out.F_S_r_target = m.F_S_r_target(), out.F_Tcyl_r_target = m.F_Tcyl_r_target();
+  out.F_S_r_peak = peak.F_peak;
+  out.F_S_r_target = m.F_S_r_target();
+  out.F_Tcyl_r_target = m.F_Tcyl_r_target();
   out.stages = m.stages();
   const bool through_tac = !m.stages().empty() && m.stages().back().stage == Stage::TAC;
   out.cycles_completed = m.finished() && m.status() == kOk && through_tac ? 1 : 0;

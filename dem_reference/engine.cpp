@@ -127,9 +127,12 @@ CellGrid MakeGrid(const DemState& s, double h0) {
   double hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (int k = 0; k < 3; ++k) g.lo[k] = HUGE_VAL;
   for (int i = 0; i < N; ++i) {
-    g.lo[0] = std::min(g.lo[0], s.x[i]), hi[0] = std::max(hi[0], s.x[i]);
-    g.lo[1] = std::min(g.lo[1], s.y[i]), hi[1] = std::max(hi[1], s.y[i]);
-    g.lo[2] = std::min(g.lo[2], s.z[i]), hi[2] = std::max(hi[2], s.z[i]);
+    g.lo[0] = std::min(g.lo[0], s.x[i]);
+    hi[0] = std::max(hi[0], s.x[i]);
+    g.lo[1] = std::min(g.lo[1], s.y[i]);
+    hi[1] = std::max(hi[1], s.y[i]);
+    g.lo[2] = std::min(g.lo[2], s.z[i]);
+    hi[2] = std::max(hi[2], s.z[i]);
   }
   const double cap = 4.0 * N + 64.0;
   double ext[3], h = h0;
@@ -227,7 +230,9 @@ void Rebuild(const DemModel& model, DemState& s, DemWorkspace& ws, int nt) {
       for (int k = off[i]; k < off[i + 1]; ++k) {
         while (q < qe && ws.old.j[q] < cj[k]) ++q;
         if (q < qe && ws.old.j[q] == cj[k]) {
-          c.sx[k] = ws.old.sx[q], c.sy[k] = ws.old.sy[q], c.sz[k] = ws.old.sz[q];
+          c.sx[k] = ws.old.sx[q];
+          c.sy[k] = ws.old.sy[q];
+          c.sz[k] = ws.old.sz[q];
         } else {
           c.sx[k] = c.sy[k] = c.sz[k] = 0.0;
         }
@@ -266,11 +271,15 @@ struct ProbeBounds {
 ProbeBounds BoundsOf(const ProbePart* parts, int n_parts) {
   ProbeBounds b;
   for (int p = 0; p < n_parts; ++p) {
-    b.z_min = std::min(b.z_min, parts[p].z_min), b.z_max = std::max(b.z_max, parts[p].z_max);
+    b.z_min = std::min(b.z_min, parts[p].z_min);
+    b.z_max = std::max(b.z_max, parts[p].z_max);
     b.rho = std::max(b.rho, parts[p].rho_max + std::hypot(parts[p].axis_x - parts[0].axis_x,
                                                           parts[p].axis_y - parts[0].axis_y));
   }
-  if (n_parts) b.x = parts[0].axis_x, b.y = parts[0].axis_y;
+  if (n_parts) {
+    b.x = parts[0].axis_x;
+    b.y = parts[0].axis_y;
+  }
   return b;
 }
 
@@ -329,7 +338,9 @@ template <bool kRot, bool kTang>
   double m_eff = mi * mj / (mi + mj);
   ContactForce f = HertzMindlin<kTang>(in.pp, R_eff, m_eff, nx, ny, nz, delta, vrx, vry, vrz, in.dt, in.sx + k,
                                        in.sy + k, in.sz + k);
-  o.fx = f.fx, o.fy = f.fy, o.fz = f.fz;
+  o.fx = f.fx;
+  o.fy = f.fy;
+  o.fz = f.fz;
   if constexpr (kRot) {
     o.cx = ny * f.fz - nz * f.fy;
     o.cy = nz * f.fx - nx * f.fz;
@@ -416,8 +427,15 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
             pd[k] = -1.0;  // not touching
             continue;
           }
-          pfx[k] = p.fx, pfy[k] = p.fy, pfz[k] = p.fz, pd[k] = p.delta;
-          if constexpr (kRot) pcx[k] = p.cx, pcy[k] = p.cy, pcz[k] = p.cz;
+          pfx[k] = p.fx;
+          pfy[k] = p.fy;
+          pfz[k] = p.fz;
+          pd[k] = p.delta;
+          if constexpr (kRot) {
+            pcx[k] = p.cx;
+            pcy[k] = p.cy;
+            pcz[k] = p.cz;
+          }
         }
     // 2. per block: seed with gravity and the cross pairs naming each particle, then the sweep
 #pragma omp for schedule(static)
@@ -429,20 +447,34 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
         for (int q = tro[i]; q < tro[i + 1]; ++q) {
           const int k = trp[q];
           if (pd[k] < 0.0) continue;
-          Fx -= pfx[k], Fy -= pfy[k], Fz -= pfz[k];
+          Fx -= pfx[k];
+          Fy -= pfy[k];
+          Fz -= pfz[k];
           if constexpr (kRot) {
             double l = Ri - 0.5 * pd[k];  // torque on j: l_j n x F_i (see engine.h)
-            Tx += l * pcx[k], Ty += l * pcy[k], Tz += l * pcz[k];
+            Tx += l * pcx[k];
+            Ty += l * pcy[k];
+            Tz += l * pcz[k];
           }
         }
-        fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
-        if constexpr (kRot) tx[i] = Tx, ty[i] = Ty, tz[i] = Tz;
+        fx[i] = Fx;
+        fy[i] = Fy;
+        fz[i] = Fz;
+        if constexpr (kRot) {
+          tx[i] = Tx;
+          ty[i] = Ty;
+          tz[i] = Tz;
+        }
       }
       for (int i = bs[b]; i < bs[b + 1]; ++i) {
         const double Ri = R[i], mi = m[i];
         double Fx = fx[i], Fy = fy[i], Fz = fz[i];
         double Tx = 0.0, Ty = 0.0, Tz = 0.0;
-        if constexpr (kRot) Tx = tx[i], Ty = ty[i], Tz = tz[i];
+        if constexpr (kRot) {
+          Tx = tx[i];
+          Ty = ty[i];
+          Tz = tz[i];
+        }
         const bool fi = fr && fr[i];  // frozen: no pairs with frozen grains, no walls, no kick
         // own row, in-block part: both sides at once
         for (int k = off[i]; k < xs[i]; ++k) {
@@ -450,21 +482,33 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
           PairOut p;
           if (fi && fr[j]) continue;
           if (!EvalPair<kRot, kTang>(in, i, j, k, max_ratio, contacts, p)) continue;
-          Fx += p.fx, Fy += p.fy, Fz += p.fz;
-          fx[j] -= p.fx, fy[j] -= p.fy, fz[j] -= p.fz;
+          Fx += p.fx;
+          Fy += p.fy;
+          Fz += p.fz;
+          fx[j] -= p.fx;
+          fy[j] -= p.fy;
+          fz[j] -= p.fz;
           if constexpr (kRot) {
             double li = Ri - 0.5 * p.delta, lj = R[j] - 0.5 * p.delta;
-            Tx += li * p.cx, Ty += li * p.cy, Tz += li * p.cz;
-            tx[j] += lj * p.cx, ty[j] += lj * p.cy, tz[j] += lj * p.cz;
+            Tx += li * p.cx;
+            Ty += li * p.cy;
+            Tz += li * p.cz;
+            tx[j] += lj * p.cx;
+            ty[j] += lj * p.cy;
+            tz[j] += lj * p.cz;
           }
         }
         // own row, cross part (evaluated above)
         for (int k = xs[i]; k < off[i + 1]; ++k) {
           if (pd[k] < 0.0) continue;
-          Fx += pfx[k], Fy += pfy[k], Fz += pfz[k];
+          Fx += pfx[k];
+          Fy += pfy[k];
+          Fz += pfz[k];
           if constexpr (kRot) {
             double l = Ri - 0.5 * pd[k];
-            Tx += l * pcx[k], Ty += l * pcy[k], Tz += l * pcz[k];
+            Tx += l * pcx[k];
+            Ty += l * pcy[k];
+            Tz += l * pcz[k];
           }
         }
         // walls
@@ -487,7 +531,9 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
           // wall pair: R* = R, m* = m (contact.h MakeWallPair); the concave cylinder uses R too
           ContactForce f =
               HertzMindlin<kWallTang>(pw, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt, wsx + h, wsy + h, wsz + h);
-          Fx += f.fx, Fy += f.fy, Fz += f.fz;
+          Fx += f.fx;
+          Fy += f.fy;
+          Fz += f.fz;
           if constexpr (kRot) {
             Tx += li * (ny * f.fz - nz * f.fy);
             Ty += li * (nz * f.fx - nx * f.fz);
@@ -518,7 +564,9 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
                                                              psx + h, psy + h, psz + h)
                                         : HertzMindlin<false>(pp, Ri, mi, nx, ny, nz, delta, vrx, vry, vrz, dt,
                                                               nullptr, nullptr, nullptr);
-              Fx += f.fx, Fy += f.fy, Fz += f.fz;
+              Fx += f.fx;
+              Fy += f.fy;
+              Fz += f.fz;
               if constexpr (kRot) {
                 Tx += li * (ny * f.fz - nz * f.fy);
                 Ty += li * (nz * f.fx - nx * f.fz);
@@ -527,7 +575,9 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
               // the part's load: the reaction, its radial part along -e_rho, the power it delivers
               double erx = pc.cx - parts[p].axis_x, ery = pc.cy - parts[p].axis_y, er = std::hypot(erx, ery);
               double* b = pbuf + 5 * h;
-              b[0] = -f.fx, b[1] = -f.fy, b[2] = -f.fz;
+              b[0] = -f.fx;
+              b[1] = -f.fy;
+              b[2] = -f.fz;
               b[3] = er > 0.0 ? (f.fx * erx + f.fy * ery) / er : 0.0;
               b[4] = f.fx * pc.vx + f.fy * pc.vy + f.fz * pc.vz;
             }
@@ -541,8 +591,14 @@ ForceStats ComputeForces(const DemModel& model, DemState& s, DemWorkspace& ws, i
               }
           phit[i] = hit;
         }
-        fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
-        if constexpr (kRot) tx[i] = Tx, ty[i] = Ty, tz[i] = Tz;
+        fx[i] = Fx;
+        fy[i] = Fy;
+        fz[i] = Fz;
+        if constexpr (kRot) {
+          tx[i] = Tx;
+          ty[i] = Ty;
+          tz[i] = Tz;
+        }
         if (kick && !fi) {
           // no later row reads v_i or w_i (rows i' > i name only j > i'), so the kick can go now
           double a = half_dt / mi;
@@ -631,7 +687,11 @@ void ReduceLoads(const DemWorkspace& ws, int N, std::vector<PartLoad>& loads) {
       if (!(hit[i] >> p & 1u)) continue;
       const double* b = ws.part_buf.data() + 5 * (size_t(p) * N + i);
       PartLoad& l = loads[p];
-      l.fx += b[0], l.fy += b[1], l.fz += b[2], l.f_radial += b[3], l.power += b[4];
+      l.fx += b[0];
+      l.fy += b[1];
+      l.fz += b[2];
+      l.f_radial += b[3];
+      l.power += b[4];
       ++l.contacts;
     }
   }
@@ -640,12 +700,14 @@ void ReduceLoads(const DemWorkspace& ws, int N, std::vector<PartLoad>& loads) {
 // the driver's parts at time t into the workspace
 void SetParts(ProbeDriver* driver, double t, DemWorkspace& ws) {
   if (!driver) {
-    ws.probe_parts = nullptr, ws.n_probe_parts = 0;
+    ws.probe_parts = nullptr;
+    ws.n_probe_parts = 0;
     return;
   }
   const std::vector<ProbePart>& parts = driver->PartsAt(t);
   BURROW_ASSERT(parts.size() <= size_t(kMaxProbeParts), "ProbeDriver: at most kMaxProbeParts parts");
-  ws.probe_parts = parts.data(), ws.n_probe_parts = int(parts.size());
+  ws.probe_parts = parts.data();
+  ws.n_probe_parts = int(parts.size());
 }
 
 // Far-field freezing (engine.h): re-evaluates the frozen set against the probe's bounding
@@ -690,7 +752,10 @@ std::int64_t UpdateFrozen(const DemModel& model, DemState& s, DemWorkspace& ws, 
     const double reach = d + s.radius[i];
     const bool far = drho * drho + dz * dz > reach * reach && !wake[i];
     if (fr[i]) {
-      if (!far) fr[i] = 0, ++n_thawed;
+      if (!far) {
+        fr[i] = 0;
+        ++n_thawed;
+      }
     } else if (far && s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i] <= v2max) {
       fr[i] = 1;
       s.vx[i] = s.vy[i] = s.vz[i] = 0.0;
@@ -909,7 +974,11 @@ void SortParticles(const DemModel& model, DemState& s, DemWorkspace& ws, int thr
       int a = inv[i], b = inv[c.j[k]];
       double sgn = a < b ? 1.0 : -1.0;
       Entry e{std::min(a, b), std::max(a, b), 0, 0, 0};
-      if (tang) e.sx = sgn * c.sx[k], e.sy = sgn * c.sy[k], e.sz = sgn * c.sz[k];
+      if (tang) {
+        e.sx = sgn * c.sx[k];
+        e.sy = sgn * c.sy[k];
+        e.sz = sgn * c.sz[k];
+      }
       entries.push_back(e);
     }
   std::sort(entries.begin(), entries.end(), [](const Entry& p, const Entry& q) { return p.a != q.a ? p.a < q.a : p.b < q.b; });
@@ -918,7 +987,11 @@ void SortParticles(const DemModel& model, DemState& s, DemWorkspace& ws, int thr
   for (int i = 0; i < N; ++i) c.offset[i + 1] += c.offset[i];
   for (size_t k = 0; k < entries.size(); ++k) {
     c.j[k] = entries[k].b;
-    if (tang) c.sx[k] = entries[k].sx, c.sy[k] = entries[k].sy, c.sz[k] = entries[k].sz;
+    if (tang) {
+      c.sx[k] = entries[k].sx;
+      c.sy[k] = entries[k].sy;
+      c.sz[k] = entries[k].sz;
+    }
   }
   // a fresh list (and transposed list) in the new order, carrying the history across
   Rebuild(model, s, ws, nt);

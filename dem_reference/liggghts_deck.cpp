@@ -201,8 +201,10 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
   const double surface_bound = opt.bed ? opt.bed_surface : std::max(cloud, 1.3 * setup.bed_height);
   if (ip) top = std::max(top, surface_bound + deck.start_above_surface + deck.probe_length);
   const double pad = 2.0 * r_max;
-  deck.box.lo[0] = deck.box.lo[1] = -Rc - pad, deck.box.hi[0] = deck.box.hi[1] = Rc + pad;
-  deck.box.lo[2] = -pad, deck.box.hi[2] = top + pad;
+  deck.box.lo[0] = deck.box.lo[1] = -Rc - pad;
+  deck.box.hi[0] = deck.box.hi[1] = Rc + pad;
+  deck.box.lo[2] = -pad;
+  deck.box.hi[2] = top + pad;
 
   std::ostringstream d;
   d << "# LIGGGHTS 3.8 input deck written by burrow export liggghts (docs/liggghts.md)\n"

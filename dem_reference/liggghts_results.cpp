@@ -59,7 +59,10 @@ LiggghtsLog ParseLiggghtsLog(const std::string& text) {
       long long steps = 0;
       if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %lld steps with %d atoms", &loop, &procs, &steps,
                       &atoms) == 4) {
-        log.loop_time += loop, log.steps += steps, log.ranks = procs, log.atoms = atoms;
+        log.loop_time += loop;
+        log.steps += steps;
+        log.ranks = procs;
+        log.atoms = atoms;
       }
     }
   }
@@ -83,7 +86,10 @@ LiggghtsIp LiggghtsIpFromSamples(const std::vector<LiggghtsForceSample>& samples
     ip.Q_S.push_back(QS);
     ip.Q_S_max = std::max(ip.Q_S_max, QS);
   }
-  if (!samples.empty()) ip.depth_end = ip.depth.back(), ip.Q_T_end = ip.Q_T.back();
+  if (!samples.empty()) {
+    ip.depth_end = ip.depth.back();
+    ip.Q_T_end = ip.Q_T.back();
+  }
   for (double w : ip.work) ip.work_total += w;
   return ip;
 }

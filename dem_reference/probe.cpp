@@ -19,7 +19,9 @@ ProbePart Box(ProbePartKind kind, double R, double z_bot, double z_top) {
 }
 
 void Bound(ProbePart& p) {
-  p.rho_max = 0.0, p.z_min = p.z[0], p.z_max = p.z[0];
+  p.rho_max = 0.0;
+  p.z_min = p.z[0];
+  p.z_max = p.z[0];
   for (int k = 0; k < p.n_vertices; ++k) {
     p.rho_max = std::max(p.rho_max, p.rho[k]);
     p.z_min = std::min(p.z_min, p.z[k]);
@@ -68,8 +70,11 @@ void ValidateProbe(const ProbeDimensions& d, const ProbePose& p) {
 
 ProbeDimensions DimensionsOf(const ProbeSpec& p) {
   ProbeDimensions d;
-  d.shaft_radius = 0.5 * p.shaft_diameter, d.cone_radius = 0.5 * p.cone_diameter;
-  d.shaft_length = p.shaft_length, d.neck_length = p.neck_length, d.tip_length = p.tip_length;
+  d.shaft_radius = 0.5 * p.shaft_diameter;
+  d.cone_radius = 0.5 * p.cone_diameter;
+  d.shaft_length = p.shaft_length;
+  d.neck_length = p.neck_length;
+  d.tip_length = p.tip_length;
   d.cone_angle = p.cone_angle * 180.0 / kPi;
   return d;
 }
@@ -116,7 +121,8 @@ void MakeProbeParts(const ProbeDimensions& d, const ProbePose& p, const ProbeRat
   parts.push_back(cone);
 
   for (auto& part : parts) {
-    part.axis_x += p.axis_x, part.axis_y += p.axis_y;
+    part.axis_x += p.axis_x;
+    part.axis_y += p.axis_y;
     Bound(part);
   }
 }
@@ -146,7 +152,11 @@ bool SpherePartContact(const ProbePart& part, double x, double y, double z, doub
     double d2 = (pr - rho) * (pr - rho) + (pz - z) * (pz - z);
     if (d2 < best) {
       double len = std::sqrt(len2);
-      best = d2, qr = pr, qz = pz, out_r = ez / len, out_z = -er / len;
+      best = d2;
+      qr = pr;
+      qz = pz;
+      out_r = ez / len;
+      out_z = -er / len;
     }
   }
   const double dist = std::sqrt(best);
@@ -155,18 +165,26 @@ bool SpherePartContact(const ProbePart& part, double x, double y, double z, doub
 
   // back to 3D: e_rho from the axis through the centre (any horizontal direction on the axis)
   const double ex = rho > 0.0 ? dx / rho : 1.0, ey = rho > 0.0 ? dy / rho : 0.0;
-  out.cx = part.axis_x + qr * ex, out.cy = part.axis_y + qr * ey, out.cz = qz;
+  out.cx = part.axis_x + qr * ex;
+  out.cy = part.axis_y + qr * ey;
+  out.cz = qz;
   double nr = qr - rho, nz = qz - z;  // centre -> surface point in (rho, z)
   if (inside) nr = -nr, nz = -nz;     // pushed out through the nearest face
   if (dist > 0.0) {
-    nr /= dist, nz /= dist;
+    nr /= dist;
+    nz /= dist;
   } else {  // centre exactly on the surface: against the nearest face's outward normal
-    nr = -out_r, nz = -out_z;
+    nr = -out_r;
+    nz = -out_z;
   }
-  out.nx = nr * ex, out.ny = nr * ey, out.nz = nz;
+  out.nx = nr * ex;
+  out.ny = nr * ey;
+  out.nz = nz;
   out.delta = delta;
   const double radial = part.radial_rate * qr;
-  out.vx = part.vx + radial * ex, out.vy = part.vy + radial * ey, out.vz = part.vz;
+  out.vx = part.vx + radial * ex;
+  out.vy = part.vy + radial * ey;
+  out.vz = part.vz;
   return true;
 }
 

@@ -49,7 +49,8 @@ const std::vector<ProbePart>& ProbeController::PartsAt(double t) {
   pose_.u_T += v_T_ * h;
   pose_.x_cone += rates_.v_x * h;
   ProbeRates now = rates_;
-  now.v_S = v_S_, now.v_T = v_T_;
+  now.v_S = v_S_;
+  now.v_T = v_T_;
   const size_t slots = parts_.size();
   MakeProbeParts(dims_, pose_, now, parts_);  // in place: no allocation in the step loop
   // the slots stay fixed: a neck appearing or vanishing would shift them (and their histories)

@@ -240,7 +240,10 @@ void RunImport(const ImportArgs& a) {
 
   std::string status = "ok", message;
   auto fail = [&](const std::string& s, const std::string& why) {
-    if (status == "ok") status = s, message = why;
+    if (status == "ok") {
+      status = s;
+      message = why;
+    }
   };
   if (!log.errors.empty()) fail("liggghts_error", log.errors.front());
   if (log.atoms > 0 && log.atoms < particles)

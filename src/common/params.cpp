@@ -21,9 +21,17 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 ParamDef Real(std::string key, std::string unit, double to_si, double def, double lo, bool lo_open,
               double hi, bool hi_open, std::string doc, double* (*acc)(Scene&)) {
   ParamDef p{};
-  p.key = std::move(key), p.kind = ParamKind::Real, p.unit = std::move(unit), p.to_si = to_si;
-  p.default_value = def, p.lower = lo, p.upper = hi, p.lower_open = lo_open, p.upper_open = hi_open;
-  p.doc = std::move(doc), p.real = acc;
+  p.key = std::move(key);
+  p.kind = ParamKind::Real;
+  p.unit = std::move(unit);
+  p.to_si = to_si;
+  p.default_value = def;
+  p.lower = lo;
+  p.upper = hi;
+  p.lower_open = lo_open;
+  p.upper_open = hi_open;
+  p.doc = std::move(doc);
+  p.real = acc;
   return p;
 }
 // (0, hi] in scene units: the common "positive and bounded" dimension
@@ -37,26 +45,47 @@ ParamDef Angle(std::string key, double def, double lo, double hi, std::string do
 }
 ParamDef Integer(std::string key, double def, double lo, double hi, std::string doc, int* (*acc)(Scene&)) {
   ParamDef p{};
-  p.key = std::move(key), p.kind = ParamKind::Integer, p.unit = "-", p.to_si = 1.0;
-  p.default_value = def, p.lower = lo, p.upper = hi, p.doc = std::move(doc), p.integer = acc;
+  p.key = std::move(key);
+  p.kind = ParamKind::Integer;
+  p.unit = "-";
+  p.to_si = 1.0;
+  p.default_value = def;
+  p.lower = lo;
+  p.upper = hi;
+  p.doc = std::move(doc);
+  p.integer = acc;
   return p;
 }
 ParamDef Choice(std::string key, std::vector<std::string> choices, std::string def, std::string doc,
                 std::string* (*acc)(Scene&)) {
   ParamDef p{};
-  p.key = std::move(key), p.kind = ParamKind::Choice, p.unit = "-", p.to_si = 1.0;
-  p.default_value = kNone, p.choices = std::move(choices), p.default_text = std::move(def);
-  p.doc = std::move(doc), p.text = acc;
+  p.key = std::move(key);
+  p.kind = ParamKind::Choice;
+  p.unit = "-";
+  p.to_si = 1.0;
+  p.default_value = kNone;
+  p.choices = std::move(choices);
+  p.default_text = std::move(def);
+  p.doc = std::move(doc);
+  p.text = acc;
   return p;
 }
 // a TOML array of numbers, each in the range; default in TOML syntax
 ParamDef RealList(std::string key, std::string unit, std::string def, double lo, bool lo_open, double hi,
                   bool hi_open, std::string doc, std::vector<double>* (*acc)(Scene&)) {
   ParamDef p{};
-  p.key = std::move(key), p.kind = ParamKind::RealList, p.unit = std::move(unit), p.to_si = 1.0;
-  p.default_value = kNone, p.default_text = std::move(def);
-  p.lower = lo, p.upper = hi, p.lower_open = lo_open, p.upper_open = hi_open;
-  p.doc = std::move(doc), p.list = acc;
+  p.key = std::move(key);
+  p.kind = ParamKind::RealList;
+  p.unit = std::move(unit);
+  p.to_si = 1.0;
+  p.default_value = kNone;
+  p.default_text = std::move(def);
+  p.lower = lo;
+  p.upper = hi;
+  p.lower_open = lo_open;
+  p.upper_open = hi_open;
+  p.doc = std::move(doc);
+  p.list = acc;
   return p;
 }
 ParamDef WithUnit(ParamDef p, std::string unit) {
@@ -72,8 +101,13 @@ std::vector<ParamDef> BuildTable() {
   std::vector<std::string> bodies;
   for (const auto& [name, g] : KnownBodies()) bodies.push_back(name);
   ParamDef title{};
-  title.key = "title", title.kind = ParamKind::Text, title.unit = "-", title.to_si = 1.0;
-  title.default_value = kNone, title.doc = "free-text description of the scene", title.text = TEXT(title);
+  title.key = "title";
+  title.kind = ParamKind::Text;
+  title.unit = "-";
+  title.to_si = 1.0;
+  title.default_value = kNone;
+  title.doc = "free-text description of the scene";
+  title.text = TEXT(title);
 
   return {
       title,

@@ -29,16 +29,22 @@ Given FromNode(const toml::node& node, ValueSource source, std::string where) {
   g.source = source;
   g.where = std::move(where);
   if (auto i = node.as_integer()) {
-    g.type = Given::Type::Integer, g.number = static_cast<double>(i->get());
+    g.type = Given::Type::Integer;
+    g.number = static_cast<double>(i->get());
     g.text = std::to_string(i->get());
   } else if (auto f = node.as_floating_point()) {
-    g.type = Given::Type::Float, g.number = f->get(), g.text = FormatValue(f->get());
+    g.type = Given::Type::Float;
+    g.number = f->get();
+    g.text = FormatValue(f->get());
   } else if (auto s = node.as_string()) {
-    g.type = Given::Type::String, g.text = s->get();
+    g.type = Given::Type::String;
+    g.text = s->get();
   } else if (auto b = node.as_boolean()) {
-    g.type = Given::Type::Bool, g.text = b->get() ? "true" : "false";
+    g.type = Given::Type::Bool;
+    g.text = b->get() ? "true" : "false";
   } else if (auto arr = node.as_array()) {
-    g.type = Given::Type::Array, g.text = "[...]";
+    g.type = Given::Type::Array;
+    g.text = "[...]";
     g.numeric_array = true;
     std::vector<std::string> parts;
     for (auto&& el : *arr) {
@@ -49,7 +55,8 @@ Given FromNode(const toml::node& node, ValueSource source, std::string where) {
     }
     if (g.numeric_array) g.text = "[" + Join(parts, ", ") + "]";
   } else if (node.is_table()) {
-    g.type = Given::Type::Table, g.text = "{...}";
+    g.type = Given::Type::Table;
+    g.text = "{...}";
   }
   return g;
 }
@@ -110,8 +117,11 @@ Given ParseOverride(const std::string& assignment, std::string* key_out) {
     double a = std::strtod(num.c_str(), &end1), b = std::strtod(den.c_str(), &end2);
     if (!num.empty() && !den.empty() && *end1 == '\0' && *end2 == '\0') {
       Given g;
-      g.type = Given::Type::Float, g.number = a / b, g.text = FormatValue(a / b);
-      g.source = ValueSource::Override, g.where = "--set";
+      g.type = Given::Type::Float;
+      g.number = a / b;
+      g.text = FormatValue(a / b);
+      g.source = ValueSource::Override;
+      g.where = "--set";
       return g;
     }
   }
@@ -123,7 +133,10 @@ Given ParseOverride(const std::string& assignment, std::string* key_out) {
     // not a TOML value: a bare word
   }
   Given g;
-  g.type = Given::Type::String, g.text = value, g.source = ValueSource::Override, g.where = "--set";
+  g.type = Given::Type::String;
+  g.text = value;
+  g.source = ValueSource::Override;
+  g.where = "--set";
   return g;
 }
 
@@ -233,8 +246,15 @@ LoadedScene Resolve(std::map<std::string, Given> given, const std::vector<std::s
     } else {
       Given d;
       d.source = ValueSource::Default;
-      if (p.kind == ParamKind::Choice) d.type = Given::Type::String, d.text = p.default_text;
-      else d.type = Given::Type::Float, d.number = p.default_value, d.text = FormatValue(p.default_value);
+      if (p.kind == ParamKind::Choice) {
+        d.type = Given::Type::String;
+        d.text = p.default_text;
+      }
+      else {
+        d.type = Given::Type::Float;
+        d.number = p.default_value;
+        d.text = FormatValue(p.default_value);
+      }
       Apply(p, d, out.scene, rv);
     }
     out.values.push_back(rv);

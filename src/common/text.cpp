@@ -62,7 +62,10 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
   std::string best_name;
   for (const auto& c : candidates) {
     int d = EditDistance(word, c);
-    if (d < best) best = d, best_name = c;
+    if (d < best) {
+      best = d;
+      best_name = c;
+    }
   }
   int limit = std::max<int>(2, static_cast<int>(word.size()) / 3);
   if (best_name.empty() || best > limit) return "";

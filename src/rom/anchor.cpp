@@ -122,7 +122,9 @@ AnchorCurve::AnchorCurve(const Scene& scene, AnchorKind kind, double z_top, doub
     gsl_integration_glfixed_point(z_top_, z_bot_, i, &z, &w, table);
     SoilState st = SoilStateAt(soil, scene.gravity, z);
     AnchorPoint pt;
-    pt.z = z, pt.weight = w, pt.G = st.G;
+    pt.z = z;
+    pt.weight = w;
+    pt.G = st.G;
     if (kind == AnchorKind::Shaft) {
       pt.p0 = scene.rom.shaft_stress_factor * st.sigma_h;
     } else {
@@ -154,7 +156,8 @@ AnchorCurve::AnchorCurve(const Scene& scene, AnchorKind kind, double z_top, doub
   for (int k = 0; k < kNodes; ++k) f[k] = ForceFromPressures(ratio_k[k], &p[k], kNodes);
   impl_->force = MonotoneCubic(er, f);
   impl_->inverse = MonotoneCubic(f, er);
-  impl_->F_lo = f.front(), impl_->F_hi = f.back();
+  impl_->F_lo = f.front();
+  impl_->F_hi = f.back();
 }
 
 AnchorCurve::~AnchorCurve() = default;

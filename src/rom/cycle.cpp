@@ -200,7 +200,13 @@ void QuadratureRates(const Context& c, const Forces& f, const double* y, double*
   p.shaft_radial = std::abs(f.F_S * y[kVS]);
   p.tip_radial = std::abs(f.F_T * y[kVT]);
   const Works w = burrow::WorkRates(c.stage, p);
-  q[kWSE] = w.W_SE, q[kWTP] = 0.0, q[kWTO] = 0.0, q[kWTAE] = w.W_TAE, q[kWSC] = w.W_SC, q[kWSR] = 0.0, q[kWTAC] = w.W_TAC;
+  q[kWSE] = w.W_SE;
+  q[kWTP] = 0.0;
+  q[kWTO] = 0.0;
+  q[kWTAE] = w.W_TAE;
+  q[kWSC] = w.W_SC;
+  q[kWSR] = 0.0;
+  q[kWTAC] = w.W_TAC;
 }
 
 // (the callbacks read the serial vectors' data directly: N_VGetArrayPointer is two calls into
@@ -221,7 +227,8 @@ int QuadRhs(double /*t*/, N_Vector yv, N_Vector qdot, void* data) {
 // the full state of the explicit method's vector z (the advances do not move in its stages)
 void ExpandExplicit(const Context& c, const double* z, double* y) {
   for (int i = 0; i < kExplicitStates; ++i) y[i] = z[i];
-  y[kDTip] = c.d_tip_frozen, y[kDShaft] = c.d_shaft_frozen;
+  y[kDTip] = c.d_tip_frozen;
+  y[kDShaft] = c.d_shaft_frozen;
 }
 
 // explicit RK: one vector of the wall states followed by the works (ERKStep has no quadratures)
@@ -422,7 +429,8 @@ class Integrator {
   // method the new mode calls for
   void Restart() {
     Accumulate();
-    ctx_->relax_d_tip = y()[kDTip], ctx_->relax_length = ctx_->relaxation_length;
+    ctx_->relax_d_tip = y()[kDTip];
+    ctx_->relax_length = ctx_->relaxation_length;
     ctx_->relax_S = ShaftRelaxation(*ctx_, y()[kDTip]);
     method_ = ChooseMethod(*ctx_, y(), opt_.allow_explicit);
     const std::array<int, kRoots> all_dir = RootDirections(ctx_->stage);
@@ -430,7 +438,10 @@ class Integrator {
     std::array<int, kRoots> dir{};
     ctx_->active_roots = 0;
     for (int i = 0; i < kRoots; ++i)
-      if (on[i]) dir[ctx_->active_roots] = all_dir[i], ctx_->root_slot[ctx_->active_roots++] = i;
+      if (on[i]) {
+        dir[ctx_->active_roots] = all_dir[i];
+        ctx_->root_slot[ctx_->active_roots++] = i;
+      }
     const int n_roots = ctx_->active_roots;
     if (method_ == Method::Explicit) {
       // a one-step method needs no history: it starts from the state, and from its last step
@@ -438,9 +449,10 @@ class Integrator {
       double* z = N_VGetArrayPointer(z_.get());
       std::memcpy(z, y(), sizeof(double) * kExplicitStates);
       for (int k = 0; k < int(std::size(kExplicitWorks)); ++k) z[kExplicitStates + k] = works()[kExplicitWorks[k]];
-      ctx_->d_tip_frozen = y()[kDTip], ctx_->d_shaft_frozen = y()[kDShaft];
+      ctx_->d_tip_frozen = y()[kDTip];
+      ctx_->d_shaft_frozen = y()[kDShaft];
       double h = 0.0;
-      ERKStepGetCurrentStep(erk_.get(), &h);
+      CheckArkFlag(ERKStepGetCurrentStep(erk_.get(), &h), "ERKStepGetCurrentStep");
       CheckArkFlag(ERKStepReset(erk_.get(), t_, z_.get()), "ERKStepReset");
       if (h > 0.0) CheckArkFlag(ERKStepSetInitStep(erk_.get(), h), "ERKStepSetInitStep");
       CheckArkFlag(ERKStepRootInit(erk_.get(), n_roots, n_roots > 0 ? ErkRoots : nullptr), "ERKStepRootInit");
@@ -450,7 +462,7 @@ class Integrator {
     // start from the last step size rather than CVODES' tiny default: restarts are frequent (every
     // increment and every switch) and the error test shrinks a step that is too bold
     double h = 0.0;
-    CVodeGetCurrentStep(mem_.get(), &h);
+    CheckFlag(CVodeGetCurrentStep(mem_.get(), &h), "CVodeGetCurrentStep");
     CheckFlag(CVodeReInit(mem_.get(), t_, y_.get()), "CVodeReInit");
     if (h > 0.0) CheckFlag(CVodeSetInitStep(mem_.get(), 0.5 * h), "CVodeSetInitStep");
     CheckFlag(CVodeQuadReInit(mem_.get(), q_.get()), "CVodeQuadReInit");
@@ -504,7 +516,9 @@ class Integrator {
   // adds a stage's closed-form works at its end (the next Restart passes them to the integrator)
   void AddWorks(const PathWorks& w) {
     double* q = N_VGetArrayPointer(q_.get());
-    q[kWTP] += w.W_TP, q[kWTO] += w.W_TO, q[kWSR] += w.W_SR;
+    q[kWTP] += w.W_TP;
+    q[kWTO] += w.W_TO;
+    q[kWSR] += w.W_SR;
   }
 
   // "CVODES CV_CONV_FAILURE" or "ARKODE ARK_ERR_FAILURE" for a failure flag of Advance
@@ -519,7 +533,9 @@ class Integrator {
     Accumulate();
     SolverStats total = stats_;
     stats_ = banked;
-    erk_steps_ = erk[0], erk_rhs_ = erk[1], erk_fails_ = erk[2];
+    erk_steps_ = erk[0];
+    erk_rhs_ = erk[1];
+    erk_fails_ = erk[2];
     return total;
   }
 
@@ -529,16 +545,27 @@ class Integrator {
   void Accumulate() {
     long v = 0;
     if (method_ == Method::Explicit) {
-      ERKStepGetNumSteps(erk_.get(), &v), stats_.steps += v - erk_steps_, erk_steps_ = v;
-      ERKStepGetNumRhsEvals(erk_.get(), &v), stats_.rhs_evals += v - erk_rhs_, erk_rhs_ = v;
-      ERKStepGetNumErrTestFails(erk_.get(), &v), stats_.error_test_fails += v - erk_fails_, erk_fails_ = v;
+      CheckArkFlag(ERKStepGetNumSteps(erk_.get(), &v), "ERKStepGetNumSteps");
+      stats_.steps += v - erk_steps_;
+      erk_steps_ = v;
+      CheckArkFlag(ERKStepGetNumRhsEvals(erk_.get(), &v), "ERKStepGetNumRhsEvals");
+      stats_.rhs_evals += v - erk_rhs_;
+      erk_rhs_ = v;
+      CheckArkFlag(ERKStepGetNumErrTestFails(erk_.get(), &v), "ERKStepGetNumErrTestFails");
+      stats_.error_test_fails += v - erk_fails_;
+      erk_fails_ = v;
       return;
     }
-    CVodeGetNumSteps(mem_.get(), &v), stats_.steps += v;
-    CVodeGetNumRhsEvals(mem_.get(), &v), stats_.rhs_evals += v;
-    CVodeGetNumJacEvals(mem_.get(), &v), stats_.jac_evals += v;
-    CVodeGetNumErrTestFails(mem_.get(), &v), stats_.error_test_fails += v;
-    CVodeGetNumNonlinSolvConvFails(mem_.get(), &v), stats_.nonlinear_fails += v;
+    CheckFlag(CVodeGetNumSteps(mem_.get(), &v), "CVodeGetNumSteps");
+    stats_.steps += v;
+    CheckFlag(CVodeGetNumRhsEvals(mem_.get(), &v), "CVodeGetNumRhsEvals");
+    stats_.rhs_evals += v;
+    CheckFlag(CVodeGetNumJacEvals(mem_.get(), &v), "CVodeGetNumJacEvals");
+    stats_.jac_evals += v;
+    CheckFlag(CVodeGetNumErrTestFails(mem_.get(), &v), "CVodeGetNumErrTestFails");
+    stats_.error_test_fails += v;
+    CheckFlag(CVodeGetNumNonlinSolvConvFails(mem_.get(), &v), "CVodeGetNumNonlinSolvConvFails");
+    stats_.nonlinear_fails += v;
   }
 
   // library code never prints: SUNDIALS messages are kept for the run summary
@@ -580,11 +607,20 @@ void SetAnchorDynamics(Anchor& a, const Scene& s, double rho_b, double part_mass
 CycleSample Sample(const Context& c, double t, int cycle, const double* y, const double* w) {
   Forces f = Evaluate(c, y);
   CycleSample s;
-  s.t = t, s.cycle = cycle, s.stage = c.stage;
-  s.ER_S = y[kUS] / c.m->g.R_S, s.ER_T = y[kUT] / c.m->g.R_c;
-  s.v_S = y[kVS], s.v_T = y[kVT];
-  s.z_tip = c.z_cone0 + y[kDTip], s.z_shaft = c.z_shaft0 + y[kDShaft];
-  s.F_S_r = f.F_S, s.F_Tcyl_r = f.F_T, s.Q_T = f.Q_T, s.Q_S = f.Q_S, s.F_x = f.F_x;
+  s.t = t;
+  s.cycle = cycle;
+  s.stage = c.stage;
+  s.ER_S = y[kUS] / c.m->g.R_S;
+  s.ER_T = y[kUT] / c.m->g.R_c;
+  s.v_S = y[kVS];
+  s.v_T = y[kVT];
+  s.z_tip = c.z_cone0 + y[kDTip];
+  s.z_shaft = c.z_shaft0 + y[kDShaft];
+  s.F_S_r = f.F_S;
+  s.F_Tcyl_r = f.F_T;
+  s.Q_T = f.Q_T;
+  s.Q_S = f.Q_S;
+  s.F_x = f.F_x;
   PathWorks p = PathWorksSoFar(c, y);
   double W = p.W_TP + p.W_TO + p.W_SR;
   for (int i = 0; i < kWorks; ++i) W += w[i];
@@ -819,12 +855,17 @@ class CycleRun {
     // TPO and SR resistances at the ends of their ranges (the IP forces at the first cycle's depth)
     PenetrationForces at_start = cycle == 1 ? ip_ : PenetrationAt(scene_, c_.z_cone0);
     PenetrationForces at_limit = PenetrationAt(scene_, c_.z_cone0 + model_.advance_max);
-    c_.QT0 = at_start.Q_T(), c_.QT1 = at_limit.Q_T();
-    c_.qc0 = at_start.q_c, c_.qc1 = at_limit.q_c;
+    c_.QT0 = at_start.Q_T();
+    c_.QT1 = at_limit.Q_T();
+    c_.qc0 = at_start.q_c;
+    c_.qc1 = at_limit.q_c;
     // Q_S,max of the IP at this depth; none when the probe is wished in place (no IP)
     const bool no_ip = cycle == 1 && scene_.ip.install == "wished_in_place";
     double Q_S_ref = no_ip ? 0.0 : at_start.Q_S();
-    if (cycle == 1) out_.F_S_r_peak = F_peak, out_.F_S_r_target = F_target;
+    if (cycle == 1) {
+      out_.F_S_r_peak = F_peak;
+      out_.F_S_r_target = F_target;
+    }
     stage_start_ = Snapshot();
 
     // SE: force-controlled shaft expansion in increments to the target (C1) or C2

@@ -120,7 +120,9 @@ ComparisonRow RowFor(const std::string& quantity, const PaperLevel& L, const Obs
   row.N = L.N;
   row.N_text = L.label;
   if (o) {
-    row.id = o->id, row.kind = KindName(o->kind), row.source = o->source;
+    row.id = o->id;
+    row.kind = KindName(o->kind);
+    row.source = o->source;
     row.published = PublishedJson(*o);
     row.published_text = PublishedShort(*o);
   } else {
@@ -133,7 +135,8 @@ ComparisonRow RowFor(const std::string& quantity, const PaperLevel& L, const Obs
     row.model_category = ModelLabel(L, q.name, &why);
     if (row.model_category && o) {
       Comparison c = Compare(*o, *row.model_category, L.N);
-      row.rel_error = c.rel_error, row.within = c.within;
+      row.rel_error = c.rel_error;
+      row.within = c.within;
     }
   } else {
     row.model = ModelNumber(L, q.name, &why);
@@ -175,7 +178,10 @@ std::vector<ComparisonRow> SpreadRows(const Dataset& ds, const std::vector<Paper
   for (const auto& d : defs) {
     for (const auto* o : FindAll(ds, d.quantity)) {
       ComparisonRow row;
-      row.quantity = d.quantity, row.unit = o->unit, row.id = o->id, row.kind = KindName(o->kind);
+      row.quantity = d.quantity;
+      row.unit = o->unit;
+      row.id = o->id;
+      row.kind = KindName(o->kind);
       row.source = o->source;
       row.N = o->N;
       row.N_text = o->N.size() == levels.size() ? "all" : "group";

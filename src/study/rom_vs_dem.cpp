@@ -157,8 +157,11 @@ std::vector<const Observable*> WorkPrecisionQuantities() {
 EnginePoint MakeEnginePoint(std::string label, const std::string& engine, double time_s, const RunSummary& run,
                             const RunSummary& ref) {
   EnginePoint p;
-  p.label = std::move(label), p.engine = engine, p.time_s = time_s;
-  p.status = RunStatusName(run.status), p.ends = Ends(run);
+  p.label = std::move(label);
+  p.engine = engine;
+  p.time_s = time_s;
+  p.status = RunStatusName(run.status);
+  p.ends = Ends(run);
   for (const Observable* q : WorkPrecisionQuantities()) {
     const auto v = q->Value(run), r = q->Value(ref);
     double e = NAN;
@@ -249,7 +252,9 @@ WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std
   std::sort(on_front.begin(), on_front.end(), [](auto* a, auto* b) { return a->time_s < b->time_s; });
   front << "label,time_s,err_max\n";
   for (const auto* p : on_front) front << '"' << p->label << "\"," << FormatValue(p->time_s) << ',' << FormatValue(p->error_max) << '\n';
-  wp.csv = csv.str(), wp.pareto_csv = front.str(), wp.markdown = md.str();
+  wp.csv = csv.str();
+  wp.pareto_csv = front.str();
+  wp.markdown = md.str();
   return wp;
 }
 

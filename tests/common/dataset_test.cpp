@@ -282,9 +282,11 @@ TEST(ShippedDataset, StatedTrendsHoldInTheData) {
           double a = o->kind == Kind::Value ? o->value : o->lo;
           double b = o->kind == Kind::Value ? o->value : o->hi;
           if (n <= 1.0) {
-            low_min = std::min(low_min, a), low_max = std::max(low_max, b);
+            low_min = std::min(low_min, a);
+            low_max = std::max(low_max, b);
           } else {
-            high_min = std::min(high_min, a), high_max = std::max(high_max, b);
+            high_min = std::min(high_min, a);
+            high_max = std::max(high_max, b);
           }
         }
       }

@@ -23,18 +23,34 @@ struct Script {
 
 DemCycleSetup ScriptedSetup() {
   DemCycleSetup s;
-  s.dims.shaft_radius = 0.0187, s.dims.cone_radius = 0.0178;
-  s.dims.shaft_length = 0.178, s.dims.neck_length = 0.0356, s.dims.tip_length = 0.0356, s.dims.cone_angle = 60.0;
+  s.dims.shaft_radius = 0.0187;
+  s.dims.cone_radius = 0.0178;
+  s.dims.shaft_length = 0.178;
+  s.dims.neck_length = 0.0356;
+  s.dims.tip_length = 0.0356;
+  s.dims.cone_angle = 60.0;
   s.pose0.z_cone_point = 0.1;
   s.pose0.z_shaft_bottom = 0.1 + ConeHeight(s.dims) + s.dims.tip_length + s.dims.neck_length;
   CycleSpec& c = s.cycle;
-  c.peak_velocity = 0.02, c.target_fraction = 0.8, c.increments = 10, c.settle_velocity = 0.001;
-  c.tip_velocity = 0.05, c.oscillation_velocity = 0.8;
-  c.oscillation_left = 0.025, c.oscillation_right = 0.05, c.oscillation_back = 0.025;
-  c.contraction_velocity = 0.1, c.retraction_velocity = 0.1;
-  c.ER_S_max = 0.5, c.ER_T_max = 0.5, c.advance_max = 1.0, c.cycles = 1;
-  s.probe_friction = 0.35, s.soil_friction = 0.275;
-  s.shaft_mass = 0.5, s.tip_mass = 0.2;
+  c.peak_velocity = 0.02;
+  c.target_fraction = 0.8;
+  c.increments = 10;
+  c.settle_velocity = 0.001;
+  c.tip_velocity = 0.05;
+  c.oscillation_velocity = 0.8;
+  c.oscillation_left = 0.025;
+  c.oscillation_right = 0.05;
+  c.oscillation_back = 0.025;
+  c.contraction_velocity = 0.1;
+  c.retraction_velocity = 0.1;
+  c.ER_S_max = 0.5;
+  c.ER_T_max = 0.5;
+  c.advance_max = 1.0;
+  c.cycles = 1;
+  s.probe_friction = 0.35;
+  s.soil_friction = 0.275;
+  s.shaft_mass = 0.5;
+  s.tip_mass = 0.2;
   s.servo_damping = 60.0;  // [N s/m] near-critical for the scripted springs
   s.filter_time = 0.0;
   s.F_S_r_peak = 20.0;
@@ -79,9 +95,13 @@ ScriptRun RunScript(const DemCycleSetup& setup, const Script& sc, double dt = 1e
     ++r.steps;
   }
   EXPECT_TRUE(m.finished()) << "the machine did not finish in " << r.steps << " steps";
-  r.stages = m.stages(), r.status = m.status(), r.works = m.works();
-  r.tip_advance = m.tip_advance(), r.shaft_advance = m.shaft_advance();
-  r.F_S_target = m.F_S_r_target(), r.F_T_target = m.F_Tcyl_r_target();
+  r.stages = m.stages();
+  r.status = m.status();
+  r.works = m.works();
+  r.tip_advance = m.tip_advance();
+  r.shaft_advance = m.shaft_advance();
+  r.F_S_target = m.F_S_r_target();
+  r.F_T_target = m.F_Tcyl_r_target();
   return r;
 }
 
@@ -194,7 +214,8 @@ TEST(RemoveParticles, KeepsTheOthersInOrderWithTheirIds) {
     s.fx.push_back(0), s.fy.push_back(0), s.fz.push_back(0);
     s.radius.push_back(1e-3), s.mass.push_back(1.0 + i), s.id.push_back(100 + i);
   }
-  s.contacts.valid = true, s.forces_valid = true;
+  s.contacts.valid = true;
+  s.forces_valid = true;
   RemoveParticles(s, {0, 1, 0, 1, 0});
   ASSERT_EQ(s.size(), 3);
   EXPECT_EQ(s.id, (std::vector<int>{100, 102, 104}));
@@ -206,7 +227,10 @@ TEST(RemoveParticles, KeepsTheOthersInOrderWithTheirIds) {
 
 TEST(DimensionsOf, ConvertsTheScenesConeAngleToDegrees) {
   ProbeSpec p;
-  p.shaft_diameter = 0.0374, p.cone_diameter = 0.0356, p.shaft_length = 0.178, p.neck_length = 0.0356;
+  p.shaft_diameter = 0.0374;
+  p.cone_diameter = 0.0356;
+  p.shaft_length = 0.178;
+  p.neck_length = 0.0356;
   p.tip_length = 0.0356, p.cone_angle = 60.0 * M_PI / 180.0;  // the scene holds radians
   ProbeDimensions d = DimensionsOf(p);
   EXPECT_NEAR(d.cone_angle, 60.0, 1e-12);

@@ -56,7 +56,8 @@ ImpactRecord Record(const DemModel& model, DemState& s, Overlap overlap) {
   }
   EXPECT_GT(t_end, 0) << "contact did not end";
   r.duration = t_end - t_start;
-  r.vx = s.vx[0], r.vz = s.vz[0];
+  r.vx = s.vx[0];
+  r.vz = s.vz[0];
   r.wy = s.wy.empty() ? 0.0 : s.wy[0];
   return r;
 }
@@ -302,7 +303,10 @@ TEST(DemEngine, TangentialHistorySurvivesRebuilds) {
     DemSummary sum = DemAdvance(m, s, ws, o);
     ASSERT_EQ(sum.status, DemStatus::kOk);
     rebuilds[pass] = sum.rebuilds;
-    out[pass][0] = s.vx[0], out[pass][1] = s.vz[0], out[pass][2] = s.wy[0], out[pass][3] = s.x[1];
+    out[pass][0] = s.vx[0];
+    out[pass][1] = s.vz[0];
+    out[pass][2] = s.wy[0];
+    out[pass][3] = s.x[1];
   }
   EXPECT_GE(rebuilds[1], 5);  // ~3 of them while the contact is closed (~140 steps)
   EXPECT_LE(rebuilds[0], 2);
@@ -333,7 +337,9 @@ TEST(DemEngine, SortingKeepsHistory) {
     o.n_steps = 330;
     ASSERT_EQ(DemAdvance(m, s, ws, o).status, DemStatus::kOk);
     int top = s.id[0] == 0 ? 0 : (s.id[1] == 0 ? 1 : 2);
-    out[pass][0] = s.vx[top], out[pass][1] = s.vz[top], out[pass][2] = s.wy[top];
+    out[pass][0] = s.vx[top];
+    out[pass][1] = s.vz[top];
+    out[pass][2] = s.wy[top];
   }
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(out[0][k], out[1][k], 1e-12 * (std::fabs(out[0][k]) + 1)) << k;
   EXPECT_GT(out[0][0], -0.1);  // friction acted
@@ -454,7 +460,8 @@ TEST(DemEngine, MomentumIsConservedWithoutWalls) {
   DemState s = RandomBox(m, 4, 0.016, 0.5, 9);
   // converge on the centre so that there are many collisions
   for (int i = 0; i < s.size(); ++i) {
-    s.vx[i] += 0.5 * (0.008 - s.x[i]) / 0.008, s.vy[i] += 0.5 * (0.008 - s.y[i]) / 0.008;
+    s.vx[i] += 0.5 * (0.008 - s.x[i]) / 0.008;
+    s.vy[i] += 0.5 * (0.008 - s.y[i]) / 0.008;
     s.vz[i] += 0.5 * (0.008 - s.z[i]) / 0.008;
   }
   DemEnergy e0 = ComputeEnergy(m, s);

@@ -57,7 +57,11 @@ Push PushCone(double freeze_distance, int threads, bool watch_frozen = false) {
   const DemModel m = BuildDemModel(Spec(freeze_distance));
   DemState s = TestBed().state;
   ProbeDimensions d;
-  d.cone_radius = 3e-3, d.shaft_radius = 3.2e-3, d.tip_length = 5e-3, d.neck_length = 0.0, d.shaft_length = 20e-3;
+  d.cone_radius = 3e-3;
+  d.shaft_radius = 3.2e-3;
+  d.tip_length = 5e-3;
+  d.neck_length = 0.0;
+  d.shaft_length = 20e-3;
   const double z0 = TestBed().surface + 0.5e-3;
   ProbePose pose;
   pose.z_cone_point = z0;

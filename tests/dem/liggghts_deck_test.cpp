@@ -24,13 +24,15 @@ int Count(const std::string& text, const std::string& what) {
 
 TEST(LiggghtsDeck, DataFileHoldsEveryGrainExactly) {
   DemSpec spec;
-  spec.r_min = 1e-3, spec.r_max = 2e-3;
+  spec.r_min = 1e-3;
+  spec.r_max = 2e-3;
   DemModel m = BuildDemModel(spec);
   DemState s;
   AddParticle(m, s, 0.1, -0.2, 0.3, 1.5e-3, 0.01, 0.02, -1.0 / 3.0);
   AddParticle(m, s, 0.0, 0.0, 0.01, 1e-3);
   LiggghtsBox box;
-  box.lo[2] = -0.01, box.hi[0] = box.hi[1] = box.hi[2] = 1.0;
+  box.lo[2] = -0.01;
+  box.hi[0] = box.hi[1] = box.hi[2] = 1.0;
   const std::string d = LiggghtsDataFile(s, 2650.0, box, "test");
   EXPECT_NE(d.find("2 atoms\n3 atom types\n"), std::string::npos);
   EXPECT_NE(d.find("-0.01 1 zlo zhi"), std::string::npos);
@@ -54,7 +56,8 @@ TEST(LiggghtsDeck, DataFileHoldsEveryGrainExactly) {
 
 TEST(LiggghtsDeck, PhysicsBlockWritesBurrowsPairMixingAndWalls) {
   DemSpec spec;  // sand grains mu 0.275, steel walls mu 0.35, probe mu 0.35
-  spec.grain.restitution = 0.4, spec.wall.restitution = 0.9;
+  spec.grain.restitution = 0.4;
+  spec.wall.restitution = 0.9;
   spec.planes.push_back(PlaneWall{{0, 0, 0.002}, {0, 0, 1}});
   spec.cylinders.push_back(CylinderWall{0.0, 0.0, 0.05});
   DemModel m = BuildDemModel(spec);

@@ -260,7 +260,8 @@ TEST(ProbeRun, ForceControlledTipAnchorSettlesAtTheAppliedForce) {
   const auto& S = probe->samples();
   double F = 0.0, v = 0.0;
   for (size_t k = S.size() - 1000; k < S.size(); ++k) F += S[k].loads[tip].f_radial, v += std::abs(S[k].v_T);
-  F /= 1000, v /= 1000;
+  F /= 1000;
+  v /= 1000;
   double ER = probe->pose().u_T / w.d.cone_radius;
   std::printf("force control: F_app %.3f N -> F_radial %.4f N, mean |v_T| %.2e m/s, ER_T %.4f\n", servo.F_app, F, v, ER);
   EXPECT_NEAR(F, servo.F_app, 0.10 * servo.F_app);  // grain-scale noise of a ~40-contact anchor

@@ -21,7 +21,8 @@ ProbePose Closed(const ProbeDimensions& d, double u_S = 0.0, double u_T = 0.0) {
   ProbePose p;
   p.z_cone_point = 0.1;
   p.z_shaft_bottom = 0.1 + h_cone + d.tip_length + d.neck_length;
-  p.u_S = u_S, p.u_T = u_T;
+  p.u_S = u_S;
+  p.u_T = u_T;
   return p;
 }
 
@@ -92,7 +93,11 @@ TEST(ProbeParts, SurfaceVelocityOfExpandingAndMovingParts) {
   auto d = Study();
   auto pose = Closed(d, 0.001, 0.003);
   ProbeRates v;
-  v.v_S = 0.01, v.v_shaft = -0.02, v.v_T = 0.05, v.v_cone = -0.05, v.v_x = 0.8;
+  v.v_S = 0.01;
+  v.v_shaft = -0.02;
+  v.v_T = 0.05;
+  v.v_cone = -0.05;
+  v.v_x = 0.8;
   auto parts = MakeProbeParts(d, pose, v);
   double r = 1e-3, delta = 1e-6;
   PartContact c;

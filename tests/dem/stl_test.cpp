@@ -19,7 +19,9 @@ std::vector<ProbePart> StudyParts() {
   double h_cone = d.cone_radius / std::tan(0.5 * d.cone_angle * kPi / 180.0);
   p.z_cone_point = 0.2;
   p.z_shaft_bottom = 0.2 + h_cone + d.tip_length + d.neck_length;
-  p.u_S = 0.003, p.u_T = 0.005, p.x_cone = 0.001;
+  p.u_S = 0.003;
+  p.u_T = 0.005;
+  p.x_cone = 0.001;
   return MakeProbeParts(d, p, {});
 }
 

@@ -13,8 +13,13 @@ constexpr double kDeg = M_PI / 180.0;
 
 SoilState State(double p0, double G, double phi_deg, double psi_deg) {
   SoilState s;
-  s.p0 = p0, s.G = G, s.sigma_v = p0, s.sigma_h = p0, s.K0 = 1.0;
-  s.strength.phi = phi_deg * kDeg, s.strength.psi = psi_deg * kDeg;
+  s.p0 = p0;
+  s.G = G;
+  s.sigma_v = p0;
+  s.sigma_h = p0;
+  s.K0 = 1.0;
+  s.strength.phi = phi_deg * kDeg;
+  s.strength.psi = psi_deg * kDeg;
   return s;
 }
 

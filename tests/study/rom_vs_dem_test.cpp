@@ -25,7 +25,10 @@ namespace fs = std::filesystem;
 
 EnginePoint Point(const std::string& label, double time_s, double error, bool usable = true) {
   EnginePoint p;
-  p.label = label, p.time_s = time_s, p.error_max = error, p.usable = usable;
+  p.label = label;
+  p.time_s = time_s;
+  p.error_max = error;
+  p.usable = usable;
   return p;
 }
 

@@ -11,11 +11,17 @@ namespace burrow_test {
 inline burrow::StageRecord MakeStage(burrow::Stage s, int cycle, const char* end) {
   const int k = static_cast<int>(s) + 1;
   burrow::StageRecord r;
-  r.stage = s, r.cycle = cycle, r.end = *burrow::StageEndFromName(end);
-  r.t_start = k + 10.0 * cycle, r.t_end = k + 0.5 + 10.0 * cycle;
-  r.ER_S_end = 0.1 * k + cycle, r.ER_T_end = 0.01 * k + cycle;
-  r.tip_advance = 1e-3 * k + cycle, r.v_S_r_mean = 1e-4 * k + cycle;
-  r.Q_T_end = 10.0 * k + cycle, r.F_S_r_end = 100.0 * k + cycle;
+  r.stage = s;
+  r.cycle = cycle;
+  r.end = *burrow::StageEndFromName(end);
+  r.t_start = k + 10.0 * cycle;
+  r.t_end = k + 0.5 + 10.0 * cycle;
+  r.ER_S_end = 0.1 * k + cycle;
+  r.ER_T_end = 0.01 * k + cycle;
+  r.tip_advance = 1e-3 * k + cycle;
+  r.v_S_r_mean = 1e-4 * k + cycle;
+  r.Q_T_end = 10.0 * k + cycle;
+  r.F_S_r_end = 100.0 * k + cycle;
   return r;
 }
 
@@ -26,7 +32,9 @@ inline burrow::RunSummary MakeRun(bool second_cycle = true) {
   burrow::RunSummary r;
   r.gravity = burrow::GravityFromN(1.0);
   r.ip = {0.3, 500.0, 40.0};
-  r.F_S_r_peak = 2000.0, r.F_S_r_target = 1600.0, r.F_Tcyl_r_target = 900.0;
+  r.F_S_r_peak = 2000.0;
+  r.F_S_r_target = 1600.0;
+  r.F_Tcyl_r_target = 900.0;
   const char* ends[] = {"C1", "C4", "C5", "C7", "C8", "C10"};
   if (second_cycle)
     for (int k = 0; k < 6; ++k) r.stages.push_back(MakeStage(static_cast<Stage>(k), 2, ends[k]));
