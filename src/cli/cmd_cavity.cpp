@@ -12,6 +12,21 @@
 #include "rom/cavity.h"
 
 namespace burrow::cli {
+namespace {
+
+// gnuplot commands for the limit pressure: a dotted line across the plot, labelled with its value
+// above its right end, and a y range that keeps the line and its label inside the frame
+std::string LimitLine(double p_lim_over_p0) {
+  const std::string y = FormatValue(p_lim_over_p0);
+  char label[96];
+  std::snprintf(label, sizeof label, "limit pressure p_lim = %.4g p0", p_lim_over_p0);
+  return "set format x \"%.0e\"\n"
+         "set arrow from graph 0, first " + y + " to graph 1, first " + y + " nohead dt 3 lw 1.5 lc rgb 'gray30'\n"
+         "set label \"" + label + "\" right at graph 0.98, first " + y + " offset 0, char 0.8 tc rgb 'gray30'\n"
+         "set yrange [0:" + FormatValue(1.12 * p_lim_over_p0) + "]\nset key left top\n";
+}
+
+}  // namespace
 
 void AddCavityCommand(CLI::App& app) {
   struct Args {
@@ -76,8 +91,7 @@ void AddCavityCommand(CLI::App& app) {
                          {{"Yu-Houlsby large strain", "curve.csv", "($1-1):3"},
                           {"small strain", "curve.csv", "($1-1):($5/" + FormatValue(a->p0) + ")", "lines dt 2"}},
                          true, false,
-                         "set format x \"%.0e\"\nset arrow from graph 0, first " + FormatValue(LimitPressure(m) / a->p0) + " to graph 1, first " +
-                             FormatValue(LimitPressure(m) / a->p0) + " nohead dt 3\nset key left top"},
+                         LimitLine(LimitPressure(m) / a->p0)},
                 &why))
         std::fprintf(stderr, "burrow: warning: figure skipped: %s\n", why.c_str());
     }

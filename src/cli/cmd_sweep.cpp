@@ -6,6 +6,7 @@
 // of the finished ones is written, summary.json says "interrupted", and the exit status is 130.
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,7 @@
 #include "cli/plot.h"
 #include "common/error.h"
 #include "common/output.h"
+#include "common/params.h"
 #include "common/scene.h"
 #include "common/text.h"
 #include "rom/cycle.h"
@@ -60,11 +62,48 @@ std::map<long, std::string> ReadDone(const std::string& file, const std::string&
   return done;
 }
 
+// the cells of a row (a message's separators were replaced when it was written)
+std::vector<std::string> Cells(const std::string& row) {
+  std::vector<std::string> c;
+  size_t a = 0;
+  for (size_t b; (b = row.find(',', a)) != std::string::npos; a = b + 1) c.push_back(row.substr(a, b - a));
+  c.push_back(row.substr(a));
+  return c;
+}
+
+double Number(const std::string& cell) {
+  if (cell.empty()) return NAN;
+  try {
+    return std::stod(cell);
+  } catch (const std::exception&) {
+    return NAN;
+  }
+}
+
+// "probe.shaft_diameter [m]": a swept key with the unit of the parameter table
+std::string AxisLabel(const std::string& key) {
+  const ParamDef* d = FindParam(key);
+  return key + " [" + (d && !d->unit.empty() ? d->unit : std::string("-")) + "]";
+}
+
+// true when the positive finite values span more than two decades (a log scale reads better)
+bool SpansDecades(const std::vector<double>& v) {
+  double lo = INFINITY, hi = 0;
+  for (double x : v)
+    if (std::isfinite(x) && x > 0) lo = std::min(lo, x), hi = std::max(hi, x);
+  return hi > 0 && hi / lo > 100.0;
+}
+
+// axes fitted to the data with a small margin, not rounded out to the next tic
+constexpr const char* kFitted =
+    "set autoscale xfix\nset autoscale yfix\nset offsets graph 0.03, graph 0.03, graph 0.04, graph 0.04\n";
+
 }  // namespace
 
 void AddSweepCommand(CLI::App& app) {
   struct Args {
     std::string sweep, out = "out/sweep";
+    std::vector<std::string> sets, params;
     bool resume = false, no_plots = false;
     long max_points = -1;
   };
@@ -76,19 +115,43 @@ void AddSweepCommand(CLI::App& app) {
       "(docs/sweep.md). Progress goes to stderr.");
   cmd->add_option("SWEEP", a->sweep, "sweep file (TOML)")->required();
   cmd->add_option("--out", a->out, "output folder (default out/sweep)");
+  auto* sets = cmd->add_option("--set", a->sets, "override a key of the base scene: KEY=VALUE (repeatable), as burrow run");
+  auto* params = cmd->add_option("--params", a->params,
+                                 "parameter file(s) applied to the base scene after the sweep file's, before --set");
   cmd->add_flag("--resume", a->resume, "continue an interrupted sweep in the same folder");
   cmd->add_option("--max-points", a->max_points, "stop after this many new points (for tests and trials)");
   cmd->add_flag("--no-plots", a->no_plots, "do not render figures");
-  cmd->callback([a]() {
+  cmd->callback([a, sets, params]() {
     InterruptScope interrupt;  // one handler for the whole command
     const std::function<bool()> stop = interrupt.stop();
     rom::SweepSpec spec = rom::LoadSweepSpec(a->sweep);
-    LoadedScene base = LoadSceneWithParams(spec.scene, spec.params_files);
-    std::vector<std::vector<double>> design = rom::SweepDesign(spec);
-    std::string header = Header(spec);
     std::string points_file = a->out + "/points.csv";
     if (!a->resume && std::filesystem::exists(points_file))
       throw InputError("sweep: " + points_file + " exists: use --resume to continue it, or another --out");
+    // the command line's overrides of the base scene; --resume re-applies the recorded ones and
+    // refuses different ones (the finished points were run with them)
+    nlohmann::json overrides = {{"params", a->params}, {"set", a->sets}};
+    nlohmann::json old_manifest;
+    if (a->resume && std::filesystem::exists(a->out + "/manifest.json")) {
+      old_manifest = nlohmann::json::parse(ReadTextFile(a->out + "/manifest.json", "manifest"));
+      nlohmann::json recorded = old_manifest.value("overrides", nlohmann::json{{"params", nlohmann::json::array()},
+                                                                                {"set", nlohmann::json::array()}});
+      if (!sets->count() && !params->count()) {
+        overrides = recorded;
+        a->params = recorded["params"].get<std::vector<std::string>>();
+        a->sets = recorded["set"].get<std::vector<std::string>>();
+      } else if (recorded != overrides) {
+        throw InputError("sweep --resume: --params " + overrides["params"].dump() + " --set " + overrides["set"].dump() +
+                         " differ from the ones the sweep in " + a->out + " was started with (--params " +
+                         recorded["params"].dump() + " --set " + recorded["set"].dump() +
+                         "): give the same, or none to re-apply them");
+      }
+    }
+    std::vector<std::string> param_files = spec.params_files;
+    param_files.insert(param_files.end(), a->params.begin(), a->params.end());
+    LoadedScene base = LoadSceneWithParams(spec.scene, param_files, a->sets);
+    std::vector<std::vector<double>> design = rom::SweepDesign(spec);
+    std::string header = Header(spec);
     EnsureDirectory(a->out);
 
     nlohmann::json manifest = {{"sweep", a->sweep}, {"scene", spec.scene}, {"params", spec.params_files},
@@ -96,12 +159,10 @@ void AddSweepCommand(CLI::App& app) {
     nlohmann::json keys = nlohmann::json::array();
     for (const auto& p : spec.parameters) keys.push_back(p.key);
     manifest["keys"] = keys;
+    manifest["overrides"] = overrides;
     manifest["inputs"] = design;
-    if (a->resume && std::filesystem::exists(a->out + "/manifest.json")) {
-      auto old = nlohmann::json::parse(ReadTextFile(a->out + "/manifest.json", "manifest"));
-      if (old["inputs"] != manifest["inputs"])
-        throw InputError("sweep --resume: the design differs from the one in " + a->out + "/manifest.json");
-    }
+    if (!old_manifest.is_null() && old_manifest["inputs"] != manifest["inputs"])
+      throw InputError("sweep --resume: the design differs from the one in " + a->out + "/manifest.json");
     WriteFileAtomic(a->out + "/manifest.json", manifest.dump(1) + "\n");
 
     std::map<long, std::string> done = a->resume ? ReadDone(points_file, header) : std::map<long, std::string>{};
@@ -174,43 +235,79 @@ void AddSweepCommand(CLI::App& app) {
     bool complete = done.size() == design.size();
     const bool interrupted = stopped && !complete;
     const char* status = complete ? "ok" : interrupted ? "interrupted" : "incomplete";
-    long failed_all = 0;  // rows of every run so far whose status is not ok
+    // every finished row: the failures by reason, and the Pareto front of the ok ones
+    const size_t P = spec.parameters.size();
+    const size_t c_adv = 2 + P + 9, c_epm = c_adv + 1;  // 0-based cells: index, status, inputs, outputs
+    long failed_all = 0;
+    std::map<std::string, long> by_reason;
+    std::vector<std::string> rows;
+    std::vector<double> adv, epm;
     for (const auto& [i, row] : done) {
-      const size_t c1 = row.find(',') + 1;
-      if (row.compare(c1, row.find(',', c1) - c1, "ok") != 0) ++failed_all;
+      std::vector<std::string> c = Cells(row);
+      rows.push_back(row);
+      bool ok = c[1] == "ok";
+      adv.push_back(ok ? Number(c[c_adv]) : NAN);
+      epm.push_back(ok ? Number(c[c_epm]) : NAN);
+      if (ok) continue;
+      ++failed_all;
+      ++by_reason[rom::SweepFailureReason(c[1], c.back())];
     }
+    std::vector<size_t> front = rom::ParetoFront(adv, epm);
+    std::string pareto = header + "\n";
+    for (size_t k : front) pareto += rows[k] + "\n";
+    WriteFileAtomic(a->out + "/pareto.csv", pareto);
     WriteFileAtomic(a->out + "/summary.json",
                     nlohmann::json{{"status", status},
                                    {"points", design.size()},
                                    {"done", done.size()},
                                    {"ran", finished.load()},
                                    {"failed", failed_all},
+                                   {"invalid_by_reason", by_reason},
+                                   {"pareto_points", front.size()},
+                                   {"overrides", overrides},
                                    {"wall_time_s", elapsed}}
                             .dump(2) +
                         "\n");
     std::printf("sweep: %zu of %zu points done (%ld failed this run), %.0f points/min this run -> %s/results.csv\n",
                 done.size(), design.size(), failed.load(), 60.0 * finished / std::max(elapsed, 1e-9), a->out.c_str());
+    if (failed_all > 0) {
+      std::printf("sweep: %ld of %zu points not ok:", failed_all, done.size());
+      for (const auto& [reason, n] : by_reason) std::printf(" %s %ld;", reason.c_str(), n);
+      std::printf(" (the message column of results.csv says why)\n");
+    }
+    std::printf("sweep: Pareto front (longest advance per cycle for the least energy per metre): %zu points -> %s/pareto.csv\n",
+                front.size(), a->out.c_str());
     if (!complete) std::printf("sweep: incomplete; continue with: burrow sweep %s --out %s --resume\n", a->sweep.c_str(), a->out.c_str());
     if (complete && !a->no_plots) {
       std::string why;
-      int c_adv = 2 + static_cast<int>(spec.parameters.size()) + 10, c_epm = c_adv + 1, c_w = c_adv - 3;
-      bool ok = Plot(a->out, {"pareto", "Energy per metre against advance per cycle", "advance per cycle [m]",
-                              "energy per metre [J/m]",
-                              {{"design points", "results.csv", std::to_string(c_adv) + ":" + std::to_string(c_epm),
-                                "points pt 7 ps 0.6"}},
-                              false, true}, &why);
-      if (ok && spec.parameters.size() == 1)
-        ok = Plot(a->out, {"response", "W_tot against " + spec.parameters[0].key, spec.parameters[0].key, "W_tot [J]",
-                           {{"W_tot", "results.csv", "3:" + std::to_string(c_w), "linespoints pt 7"}},
-                           spec.parameters[0].log, true}, &why);
-      if (ok && spec.parameters.size() == 2) {
+      auto col = [](const std::string& name) { return "(column(\"" + name + "\"))"; };
+      std::vector<double> W;
+      for (const auto& row : rows) W.push_back(Number(Cells(row)[2 + P + 6]));
+      bool ok = Plot(a->out, {"pareto", "Energy per metre against advance per cycle (" + std::to_string(front.size()) +
+                                            " points on the Pareto front)",
+                              "advance per cycle [m]", "energy per metre [J/m]",
+                              {{"design points", "results.csv", col("advance_per_cycle_m") + ":" + col("energy_per_m_J_m"),
+                                "points pt 7 ps 0.5 lc rgb 'gray60'"},
+                               {"Pareto front", "pareto.csv", col("advance_per_cycle_m") + ":" + col("energy_per_m_J_m"),
+                                "linespoints pt 7 ps 1.1 lc rgb '#d62728'"}},
+                              SpansDecades(adv), SpansDecades(epm), std::string(kFitted) + "set key right top\n"},
+                     &why);
+      if (ok && P == 1)
+        ok = Plot(a->out, {"response", "W_tot against " + spec.parameters[0].key, AxisLabel(spec.parameters[0].key),
+                           "W_tot [J]", {{"W_tot", "results.csv", "3:" + col("W_tot_J"), "linespoints pt 7"}},
+                           spec.parameters[0].log, SpansDecades(W), kFitted},
+                  &why);
+      if (ok && P == 2) {
         // two-parameter maps: advance per cycle and energy per metre over the plane
-        for (auto [name, col, label] : {std::tuple{"map_advance", c_adv, "advance per cycle [m]"},
-                                        std::tuple{"map_energy", c_epm, "energy per metre [J/m]"}})
-          ok = ok && Plot(a->out, {name, std::string(label) + " over the design plane", spec.parameters[0].key,
-                                   spec.parameters[1].key,
-                                   {{label, "results.csv", "3:4:" + std::to_string(col), "points pt 5 ps 2.5 palette"}},
-                                   spec.parameters[0].log, spec.parameters[1].log, "set key off\nset colorbox"},
+        for (auto [name, column, label, values] :
+             {std::tuple{"map_advance", "advance_per_cycle_m", "advance per cycle [m]", &adv},
+              std::tuple{"map_energy", "energy_per_m_J_m", "energy per metre [J/m]", &epm}})
+          ok = ok && Plot(a->out, {name, std::string(label) + " over the design plane", AxisLabel(spec.parameters[0].key),
+                                   AxisLabel(spec.parameters[1].key),
+                                   {{label, "results.csv", "3:4:" + col(column), "points pt 5 ps 2.5 palette"}},
+                                   spec.parameters[0].log, spec.parameters[1].log,
+                                   std::string(kFitted) + "set key off\nset colorbox\nset cblabel \"" + label + "\"\n" +
+                                       (SpansDecades(*values) ? "set logscale cb\n" : "")},
                           &why);
       }
       if (!ok) std::fprintf(stderr, "burrow: warning: figures skipped: %s\n", why.c_str());

@@ -1,6 +1,7 @@
 #include "rom/sweep.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <gsl/gsl_qrng.h>
@@ -183,6 +184,37 @@ std::vector<std::string> SweepOutputs(const RunSummary& r) {
           tpo ? f(tpo->tip_advance) : "", tpo ? f(tpo->ER_S_end) : "", f(W), W > 0 ? f(r.work.W_TO / W) : "",
           W > 0 ? f(r.work.W_SE / W) : "", f(r.advance_per_cycle), f(r.energy_per_m), f(r.depth_reached),
           std::to_string(r.cycles_completed), f(r.solver.wall_time_s)};
+}
+
+std::vector<size_t> ParetoFront(const std::vector<double>& adv, const std::vector<double>& epm) {
+  BURROW_ASSERT(adv.size() == epm.size(), "one energy per advance");
+  std::vector<size_t> idx;
+  for (size_t i = 0; i < adv.size(); ++i)
+    if (std::isfinite(adv[i]) && std::isfinite(epm[i]) && adv[i] > 0 && epm[i] > 0) idx.push_back(i);
+  // by advance, longest first (ties: cheapest first); a point is on the front when it is cheaper
+  // than every point that advances at least as far
+  std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return adv[a] != adv[b] ? adv[a] > adv[b] : epm[a] < epm[b]; });
+  std::vector<size_t> front;
+  double best = INFINITY;
+  for (size_t i : idx)
+    if (epm[i] < best) front.push_back(i), best = epm[i];
+  std::reverse(front.begin(), front.end());
+  return front;
+}
+
+std::string SweepFailureReason(const std::string& status, const std::string& message) {
+  if (status != "invalid_point") return status;
+  // the first scene key the message names (ValidateScene's messages start with it)
+  for (size_t i = 0; i < message.size(); ++i) {
+    size_t j = i;
+    while (j < message.size() && (std::isalnum(static_cast<unsigned char>(message[j])) || message[j] == '_' || message[j] == '.'))
+      ++j;
+    std::string word = message.substr(i, j - i);
+    while (!word.empty() && word.back() == '.') word.pop_back();
+    if (FindParam(word)) return status + ": " + word;
+    i = j;
+  }
+  return status;
 }
 
 }  // namespace burrow::rom

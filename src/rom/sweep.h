@@ -46,4 +46,15 @@ Scene SweepPointScene(const Scene& base, const SweepSpec& spec, const std::vecto
 const std::vector<std::string>& SweepOutputNames();
 std::vector<std::string> SweepOutputs(const RunSummary& run);
 
+/// The Pareto front of a sweep's points for the two design goals, a long advance per cycle and a
+/// low energy per metre: the indices of the points no other point beats in both (at least as good
+/// in one, better in the other), sorted by advance. Points with a non-finite or non-positive value
+/// take no part.
+std::vector<size_t> ParetoFront(const std::vector<double>& advance_per_cycle, const std::vector<double>& energy_per_m);
+
+/// The reason word of a row that is not "ok", for counting: its status ("anchor_slip",
+/// "no_advance", ...), or for an invalid point (a scene SweepPointScene refused) "invalid_point: "
+/// and the first scene key its message names ("invalid_point: probe.shaft_length").
+std::string SweepFailureReason(const std::string& status, const std::string& message);
+
 }  // namespace burrow::rom

@@ -6,6 +6,7 @@ add_library(burrow_study
   paper_figures.cpp
   paper_level.cpp
   rom_vs_dem.cpp
+  scaling_check.cpp
 )
 add_library(burrow::study ALIAS burrow_study)
 target_include_directories(burrow_study PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -245,17 +245,27 @@ std::vector<PlotSpec> Figures(const std::vector<PaperLevel>& levels) {
   figs.push_back({"fig7b_shaft_force_scaled", "Shaft radial force scaled by N (cf. Fig. 7)", "ER_S [-]",
                   "F_{S,r} / N [N]", fig7b, false, false, "set key right bottom\nset xrange [0:*]\n"});
 
+  // one colour per gravity: the model's curve and the published end of TPO at that gravity alike
+  static const char* kGravityColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+                                          "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  auto colour = [](size_t i) { return std::string(kGravityColours[i % std::size(kGravityColours)]); };
   std::vector<PlotSeries> fig9;
   for (size_t i = 0; i < levels.size(); ++i)
     fig9.push_back({"N = " + levels[i].label, "fig9_tpo.csv",
                     "(column(\"level\") == " + std::to_string(i) + " ? column(\"tip_advance_cm\") : 1/0):" +
-                        col("ER_S")});
-  fig9.push_back({"published (end of TPO)", "published_fig9.csv", col("tpo_advance_cm") + ":" + col("ER_S_after_TPO"),
-                  "points pt 5 ps 1.5 lc rgb 'red'"});
+                        col("ER_S"),
+                    "lines lc rgb '" + colour(i) + "'"});
+  for (size_t i = 0; i < levels.size(); ++i)
+    fig9.push_back({"", "published_fig9.csv",
+                    "(abs(column(\"N\") - " + FormatValue(levels[i].N) + ") < 0.02 * " + FormatValue(levels[i].N) +
+                        " ? column(\"tpo_advance_cm\") : 1/0):" + col("ER_S_after_TPO"),
+                    "points pt 5 ps 1.6 lc rgb '" + colour(i) + "'"});
   figs.push_back({"fig9_tpo_ER_S", "Shaft expansion during tip penetration with oscillation (cf. Fig. 9)",
                   "tip advance [cm]", "ER_S [-]", fig9, false, false,
                   "set key right bottom\nset xrange [0:*]\nset offsets 0, graph 0.08, graph 0.05, 0\n"
-                  "set yrange [0:*]\n"});
+                  "set yrange [0:*]\n"
+                  "# the key: lines are the model, squares the published end of TPO, colours the gravity\n"
+                  "set key title 'model (lines); published end of TPO (squares)'\n"});
 
   std::string ticks = "set xtics (";
   for (size_t i = 0; i < levels.size(); ++i) ticks += (i ? ", '" : "'") + levels[i].label + "g' " + std::to_string(i);

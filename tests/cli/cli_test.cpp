@@ -469,3 +469,90 @@ TEST(Cli, BenchWorkPrecisionAcrossEngines) {
   EXPECT_EQ(Lines(r.err), 1) << r.err;
   fs::remove_all(dir);
 }
+
+// burrow sweep --set/--params: applied to the base scene, recorded, re-applied by --resume and a
+// changed set refused; points the scene refuses are counted by reason
+TEST(Cli, SweepOverridesAndInvalidPointsByReason) {
+  fs::path dir = TempDir("sweep_set");
+  fs::create_directories(dir);
+  // three shaft lengths; the longest probe (0.3 m shaft) does not fit the paper scene's 0.34 m IP
+  std::ofstream(dir / "s.toml") << "scene = \"" << BURROW_SOURCE_DIR << "/scenes/paper.toml\"\n"
+                                << "params = [\"" << BURROW_SOURCE_DIR << "/data/calibrated/wang2024.toml\"]\n"
+                                << "design = \"grid\"\n[[parameter]]\nkey = \"probe.shaft_length\"\nlower = 0.1\n"
+                                << "upper = 0.3\ncount = 3\n";
+  std::ofstream(dir / "deep.toml") << "[ip]\ndepth = 0.45\n";
+  const std::string sweep = "sweep " + (dir / "s.toml").string() + " --no-plots --out ";
+  auto summary = [](const fs::path& out) {
+    return nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  };
+
+  Result plain = Burrow(sweep + (dir / "plain").string());
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  auto s = summary(dir / "plain");
+  EXPECT_EQ(s["failed"], 1);
+  EXPECT_EQ(s["invalid_by_reason"], (nlohmann::json{{"invalid_point: ip.depth", 1}})) << s.dump();
+  EXPECT_THAT(plain.out, HasSubstr("invalid_point: ip.depth 1"));
+  EXPECT_TRUE(fs::exists(dir / "plain" / "pareto.csv"));
+
+  // a deeper IP, by --set or by a parameter file, makes every point valid
+  Result set = Burrow(sweep + (dir / "set").string() + " --set ip.depth=0.45");
+  ASSERT_EQ(set.status, 0) << set.err;
+  s = summary(dir / "set");
+  EXPECT_EQ(s["failed"], 0) << s.dump();
+  EXPECT_EQ(s["invalid_by_reason"], nlohmann::json::object());
+  EXPECT_EQ(s["overrides"]["set"], (nlohmann::json{"ip.depth=0.45"}));
+  Result params = Burrow(sweep + (dir / "params").string() + " --params " + (dir / "deep.toml").string());
+  ASSERT_EQ(params.status, 0) << params.err;
+  EXPECT_EQ(summary(dir / "params")["failed"], 0);
+  EXPECT_EQ(ResultsWithoutTimes(dir / "set" / "results.csv"), ResultsWithoutTimes(dir / "params" / "results.csv"));
+
+  // --resume: another set is refused with no change to the folder, none re-applies the recorded one
+  Result partial = Burrow(sweep + (dir / "resumed").string() + " --set ip.depth=0.45 --max-points 1");
+  ASSERT_EQ(partial.status, 0) << partial.err;
+  Result changed = Burrow(sweep + (dir / "resumed").string() + " --resume --set ip.depth=0.5");
+  EXPECT_EQ(changed.status, 2);
+  EXPECT_THAT(changed.err, HasSubstr("differ from the ones the sweep"));
+  EXPECT_EQ(Lines(changed.err), 1) << changed.err;
+  Result resumed = Burrow(sweep + (dir / "resumed").string() + " --resume");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_THAT(resumed.err, HasSubstr("1 done, 2 to run"));
+  EXPECT_EQ(summary(dir / "resumed")["failed"], 0);
+  EXPECT_EQ(ResultsWithoutTimes(dir / "set" / "results.csv"), ResultsWithoutTimes(dir / "resumed" / "results.csv"));
+  fs::remove_all(dir);
+}
+
+// burrow scale: the first-order note, and --check sets the scaled value against a direct run
+TEST(Cli, ScaleCheckRunsTheTargetGravity) {
+  Result one = Burrow("scale --quantity force --value 1600 --from 1 --to 5");
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_THAT(one.out, HasSubstr("first order"));
+
+  Result r = Burrow("scale --check --from moon --to mars --json -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["N_from"].get<double>(), 1.62 / 9.81, 0.01);
+  EXPECT_NEAR(j["N_to"].get<double>(), 3.71 / 9.81, 0.01);
+  bool advance = false;
+  for (const auto& row : j["rows"]) {
+    EXPECT_NEAR(row["difference"].get<double>(), row["direct"].get<double>() - row["scaled"].get<double>(),
+                1e-9 * std::abs(row["direct"].get<double>()) + 1e-15);
+    if (row["name"] == "advance_per_cycle") {
+      advance = true;
+      // lengths do not scale (Table 2), so the scaled value is the Moon's
+      EXPECT_EQ(row["scaled"], row["at_from"]);
+      EXPECT_GT(row["direct"].get<double>(), 0.0);
+    }
+  }
+  EXPECT_TRUE(advance) << r.out;
+
+  Result text = Burrow("scale --check --from moon --to mars");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("advance per cycle"));
+  EXPECT_THAT(text.out, HasSubstr("run at N_to"));
+
+  Result bad = Burrow("scale --check --to mars");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--check needs --from"));
+  Result mixed = Burrow("scale --quantity force --value 1 --from 1 --to 5 --scene scenes/paper.toml");
+  EXPECT_EQ(mixed.status, 2);
+}
