@@ -74,15 +74,17 @@ void AddScaleCommand(CLI::App& app) {
         if (args->json == "-") return;
       }
       std::printf("Table 2 scaling against the ROM run directly: %s at N = %s -> N = %s\n", args->scene.c_str(),
-                  FormatValue(c.N_from).c_str(), FormatValue(c.N_to).c_str());
-      std::printf("  runs: N = %s %s, N = %s %s\n", FormatValue(c.N_from).c_str(), RunStatusName(c.status_from),
-                  FormatValue(c.N_to).c_str(), RunStatusName(c.status_to));
+                  Cell(c.N_from).c_str(), Cell(c.N_to).c_str());
+      std::printf("  runs: N = %s %s, N = %s %s\n", Cell(c.N_from).c_str(), RunStatusName(c.status_from),
+                  Cell(c.N_to).c_str(), RunStatusName(c.status_to));
       std::printf("  %-24s %-5s %11s %11s %11s %11s %8s\n", "quantity", "unit", "at N_from", "scaled", "run at N_to",
-                  "difference", "rel.");
-      for (const auto& r : c.rows)
-        std::printf("  %-24s %-5s %11s %11s %11s %11s %7s%%\n", r.label.c_str(), r.unit.c_str(), Cell(r.at_from).c_str(),
-                    Cell(r.scaled).c_str(), Cell(r.direct).c_str(), Cell(r.difference).c_str(),
-                    std::isfinite(r.relative) ? Cell(100 * r.relative).c_str() : "-");
+                  "difference", "rel. [%]");
+      for (const auto& r : c.rows) {
+        char rel[16] = "-";
+        if (std::isfinite(r.relative)) std::snprintf(rel, sizeof rel, "%+.1f", 100 * r.relative);
+        std::printf("  %-24s %-5s %11s %11s %11s %11s %8s\n", r.label.c_str(), r.unit.c_str(), Cell(r.at_from).c_str(),
+                    Cell(r.scaled).c_str(), Cell(r.direct).c_str(), Cell(r.difference).c_str(), rel);
+      }
       std::printf("%s", kFirstOrder);
       return;
     }

@@ -255,11 +255,13 @@ std::vector<PlotSpec> Figures(const std::vector<PaperLevel>& levels) {
                     "(column(\"level\") == " + std::to_string(i) + " ? column(\"tip_advance_cm\") : 1/0):" +
                         col("ER_S"),
                     "lines lc rgb '" + colour(i) + "'"});
+  // published points that coincide (the same advance and ER_S at several gravities) nest as open
+  // squares of three sizes
   for (size_t i = 0; i < levels.size(); ++i)
     fig9.push_back({"", "published_fig9.csv",
                     "(abs(column(\"N\") - " + FormatValue(levels[i].N) + ") < 0.02 * " + FormatValue(levels[i].N) +
                         " ? column(\"tpo_advance_cm\") : 1/0):" + col("ER_S_after_TPO"),
-                    "points pt 5 ps 1.6 lc rgb '" + colour(i) + "'"});
+                    "points pt 4 ps " + FormatValue(3.0 - 0.8 * static_cast<double>(i % 3)) + " lc rgb '" + colour(i) + "'"});
   figs.push_back({"fig9_tpo_ER_S", "Shaft expansion during tip penetration with oscillation (cf. Fig. 9)",
                   "tip advance [cm]", "ER_S [-]", fig9, false, false,
                   "set key right bottom\nset xrange [0:*]\nset offsets 0, graph 0.08, graph 0.05, 0\n"
