@@ -31,6 +31,14 @@ add_subdirectory(calibration)
 add_subdirectory(src/study)
 add_subdirectory(src/cli)
 
+# cmake --install build --prefix P: the tool in P/bin, its shipped files in P/share/burrow (the
+# study's scenes, the dataset, the calibrated parameter sets). The tool looks for them at
+# ../share/burrow from its executable (src/common/data_dir.h), so these two paths are fixed.
+install(TARGETS burrow RUNTIME DESTINATION bin)
+install(DIRECTORY scenes/ DESTINATION share/burrow/scenes FILES_MATCHING PATTERN "*.toml")
+install(FILES data/wang2024.json data/README.md DESTINATION share/burrow/data)
+install(DIRECTORY data/calibrated/ DESTINATION share/burrow/data/calibrated)
+
 if(BURROW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -2,6 +2,7 @@
 add_library(burrow_common
   common/cycle.cpp
   common/cycle_rules.cpp
+  common/data_dir.cpp
   common/dataset.cpp
   common/error.cpp
   common/gravity.cpp
@@ -15,7 +16,7 @@ add_library(burrow_common
 )
 add_library(burrow::common ALIAS burrow_common)
 target_include_directories(burrow_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(burrow_common PRIVATE BURROW_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(burrow_common PRIVATE BURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(burrow_common PUBLIC nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 
 # burrow::rom: the reduced-order model (cavity expansion, anchors, cone, cycle).

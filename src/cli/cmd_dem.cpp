@@ -295,6 +295,7 @@ void AddDemCommand(CLI::App& app) {
     InterruptScope interrupt;
     // everything that can be wrong with the input is checked before anything is written
     const LoadedScene loaded = LoadSceneWithParams(a->scene, a->params, a->sets);
+    WarnAboutGravity(loaded);
     const Scene& sc = loaded.scene;
     const BedSetup setup = MakeBedSetup(sc);
     DemRunnerOptions o;

@@ -2,19 +2,23 @@
 //   --stage inputs  validate, print the resolved inputs and the soil state at the probe
 //   --stage ip      the initial penetration: Q_T and Q_S against depth (Figs. 2, 5, 6 of the study)
 //   --stage cycle   (default) the burrowing cycle(s): stage table, works, summary JSON, time series
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
 #include "cli/commands.h"
 #include "cli/cycle_report.h"
 #include "cli/plot.h"
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/output.h"
 #include "common/cycle_rules.h"
 #include "common/params.h"
 #include "common/scene.h"
 #include "common/soil_state.h"
+#include "common/text.h"
 #include "rom/anchor.h"
 #include "rom/cycle.h"
 #include "rom/penetration.h"
@@ -23,13 +27,49 @@
 namespace burrow::cli {
 namespace {
 
-const char* SourceName(ValueSource s) {
-  switch (s) {
+namespace fs = std::filesystem;
+
+/// The parameter set of a run: the files applied after the scene, and the keys they give.
+struct ParamSet {
+  std::vector<std::string> files;
+  std::vector<std::string> keys;
+  bool shipped_default = false;  ///< the shipped calibrated file, applied because the scene is the study's
+};
+
+/// A path as short as it can be said from the working directory.
+std::string ShortPath(const std::string& p) {
+  std::error_code ec;
+  std::string r = fs::path(p).lexically_proximate(fs::current_path(ec)).string();
+  return ec || r.empty() || r.rfind("..", 0) == 0 ? p : r;
+}
+
+/// Whether `scene` is the study's scene (scenes/paper.toml of the shipped files).
+bool IsStudyScene(const std::string& scene) {
+  std::error_code ec;
+  bool same = fs::equivalent(scene, ShippedSceneFile(), ec);
+  return !ec && same;
+}
+
+/// Where a resolved value came from: the scene file, a parameter file, --set, or the default.
+std::string SourceName(const ResolvedValue& v, const ParamSet& params, const std::vector<std::string>& sets) {
+  switch (v.source) {
     case ValueSource::Default: return "default";
-    case ValueSource::File: return "file";
-    case ValueSource::Override: return "--set";
+    case ValueSource::File: return "scene";
+    case ValueSource::Override: break;
   }
-  return "";
+  for (const auto& s : sets)  // --set is applied after the parameter files, so it wins
+    if (Trim(s.substr(0, s.find('='))) == v.key) return "--set";
+  if (std::find(params.keys.begin(), params.keys.end(), v.key) != params.keys.end()) return "parameter file";
+  return "override";
+}
+
+/// The header line naming the parameter set.
+std::string ParamsLine(const ParamSet& p) {
+  if (p.files.empty()) return "parameters: scene defaults";
+  std::vector<std::string> shown;
+  for (const auto& f : p.files) shown.push_back(ShortPath(f));
+  return "parameters: " + Join(shown, ", ") +
+         (p.shipped_default ? " (the study's calibrated set; --no-params for the scene defaults)" : "");
 }
 
 nlohmann::json SoilJson(const SoilState& st) {
@@ -51,13 +91,14 @@ std::string SoilProfileCsv(const Scene& s, int points) {
   return csv.str();
 }
 
-void PrintInputs(const LoadedScene& loaded) {
+void PrintInputs(const LoadedScene& loaded, const ParamSet& params, const std::vector<std::string>& sets) {
   const Scene& s = loaded.scene;
-  std::printf("scene %s%s%s\n", loaded.path.c_str(), s.title.empty() ? "" : ": ", s.title.c_str());
-  std::printf("\nresolved inputs (scene-file units)\n");
+  std::printf("scene %s%s%s\n%s\n", loaded.path.c_str(), s.title.empty() ? "" : ": ", s.title.c_str(),
+              ParamsLine(params).c_str());
+  std::printf("\nresolved inputs (scene-file units; source: scene, parameter file, --set or default)\n");
   for (const auto& v : loaded.values)
     std::printf("  %-28s %-14s %-15s %s\n", v.key.c_str(), v.text.c_str(), v.unit == "-" ? "" : v.unit.c_str(),
-                SourceName(v.source));
+                SourceName(v, params, sets).c_str());
 }
 
 void PrintGravityAndSoil(const Scene& s) {
@@ -116,7 +157,7 @@ void AddRunCommand(CLI::App& app) {
     std::string scene, out, json, stage = "cycle";
     std::vector<std::string> sets, params;
     double record_interval = 1e-3;
-    bool no_plots = false;
+    bool no_plots = false, no_params = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("run", "Run one scene with the reduced-order model");
@@ -128,12 +169,18 @@ void AddRunCommand(CLI::App& app) {
       "  cycle   the burrowing cycle(s): stage table, works, summary JSON; with --out also the\n"
       "          resolved scene, time series and stage CSV, and figures\n"
       "Examples:\n"
+      "Parameters: the study's scene (scenes/paper.toml of the shipped files) runs with the shipped\n"
+      "calibrated set (data/calibrated/wang2024.toml) unless --params or --no-params is given; any\n"
+      "other scene runs with its own values. The header says which set was used.\n"
       "  burrow run scenes/paper.toml\n"
       "  burrow run scenes/paper.toml --set gravity.body=moon --json -\n"
       "  burrow run scenes/paper.toml --stage ip --set gravity.N=15 --out out/ip15");
   cmd->add_option("SCENE", args->scene, "scene file (TOML)")->required();
   cmd->add_option("--params", args->params,
-                  "parameter file(s) applied after the scene, before --set (e.g. a calibration result)");
+                  "parameter file(s) applied after the scene, before --set (e.g. a calibration result; "
+                  "default for scenes/paper.toml: data/calibrated/wang2024.toml)");
+  cmd->add_flag("--no-params", args->no_params,
+                "no parameter file: the scene's own values and the defaults (also for scenes/paper.toml)");
   cmd->add_option("--set", args->sets, "override a scene key: KEY=VALUE (repeatable)");
   cmd->add_option("--stage", args->stage, "what to compute: inputs, ip, targets, cycle (default)")
       ->check(CLI::IsMember({"inputs", "ip", "targets", "cycle"}));
@@ -143,8 +190,19 @@ void AddRunCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-plots", args->no_plots, "do not render figures");
   cmd->callback([args]() {
-    LoadedScene loaded = LoadSceneWithParams(args->scene, args->params, args->sets);
+    if (args->no_params && !args->params.empty())
+      throw InputError("--no-params with --params " + args->params.front() + ": give one of them");
+    ParamSet params;
+    params.files = args->params;
+    if (params.files.empty() && !args->no_params && IsStudyScene(args->scene)) {
+      std::string shipped = ShippedParamsFile();
+      if (!shipped.empty()) params.files.push_back(shipped), params.shipped_default = true;
+    }
+    for (const auto& f : params.files)
+      for (const auto& assignment : ReadParameterFile(f)) params.keys.push_back(Trim(assignment.substr(0, assignment.find('='))));
+    LoadedScene loaded = LoadSceneWithParams(args->scene, params.files, args->sets);
     const Scene& s = loaded.scene;
+    WarnAboutGravity(loaded);
     bool quiet = args->json == "-";  // stdout carries the JSON only
     struct File {
       std::string name, content;
@@ -152,6 +210,7 @@ void AddRunCommand(CLI::App& app) {
     std::vector<File> files;  // built completely before any is written
     nlohmann::json summary;
     std::string report;
+    std::vector<TimeMarker> markers;  // stage starts on the time axis (--stage cycle)
 
     if (args->stage == "inputs") {
       summary = InputsSummary(s);
@@ -173,8 +232,8 @@ void AddRunCommand(CLI::App& app) {
                  {"ER_S_at_target", shaft.Expansion(target)}};
       char line[256];
       std::snprintf(line, sizeof line,
-                    "F_S,r,peak = %.5g N at ER_peak = %.3g; F_S,r,target = %.5g N (reached at ER_S = %.4f, quasi-static)\n"
-                    "IP end: Q_T = %.5g N, Q_S = %.5g N\n",
+                    "F_S,r,peak = %.4g N at ER_peak = %.4g; F_S,r,target = %.4g N (reached at ER_S = %.4g, quasi-static)\n"
+                    "IP end: Q_T = %.4g N, Q_S = %.4g N\n",
                     peak, s.rom.peak_expansion, target, shaft.Expansion(target), ip.Q_T(), ip.Q_S());
       report = line;
     } else if (args->stage == "ip") {
@@ -188,10 +247,10 @@ void AddRunCommand(CLI::App& app) {
       summary["ip"]["curve"] = pts;
       files.push_back({"ip.csv", IpCsv(curve, s.gravity.N)});
       std::ostringstream r;
-      r << "initial penetration to " << s.ip.depth << " m at N = " << s.gravity.N << ":\n";
+      r << "initial penetration to " << Sig4(s.ip.depth) << " m at N = " << Sig4(s.gravity.N) << ":\n";
       for (size_t i = 16; i < curve.size(); i += 17)
-        r << "  z = " << FormatValue(curve[i].z) << " m   Q_T = " << FormatValue(curve[i].Q_T())
-          << " N   Q_S = " << FormatValue(curve[i].Q_S()) << " N   q_c = " << FormatValue(curve[i].q_c) << " Pa\n";
+        r << "  z = " << Sig4(curve[i].z) << " m   Q_T = " << Sig4(curve[i].Q_T()) << " N   Q_S = " << Sig4(curve[i].Q_S())
+          << " N   q_c = " << Sig4(curve[i].q_c) << " Pa\n";
       // Table 2 expectation: the same scene at 1 g, scaled by N
       Scene earth = s;
       earth.gravity = GravityFromN(1.0);
@@ -199,7 +258,7 @@ void AddRunCommand(CLI::App& app) {
       const auto& end = curve.back();
       char line[256];
       std::snprintf(line, sizeof line,
-                    "at %.3g m: Q_T = %.4g N (1 g x N: %.4g N, %+.1f%%), Q_S = %.4g N (1 g x N: %.4g N, %+.1f%%)\n",
+                    "at %.4g m: Q_T = %.4g N (1 g x N: %.4g N, %+.4g%%), Q_S = %.4g N (1 g x N: %.4g N, %+.4g%%)\n",
                     s.ip.depth, end.Q_T(), e.Q_T() * s.gravity.N, 100 * (end.Q_T() / (e.Q_T() * s.gravity.N) - 1),
                     end.Q_S(), e.Q_S() * s.gravity.N, 100 * (end.Q_S() / (e.Q_S() * s.gravity.N) - 1));
       r << line;
@@ -224,13 +283,17 @@ void AddRunCommand(CLI::App& app) {
       RunSummary r = rom::RunCycles(s, opt, rec);
       summary = ToJson(r);
       if (!args->out.empty()) files.push_back({"timeseries.csv", ts.str()});
-      report = StageTable(r) + "\n" + WorksText(r) +
-               "IP: Q_T_end = " + FormatValue(r.ip.Q_T_end) + " N, Q_S_max = " + FormatValue(r.ip.Q_S_max) +
-               " N; F_S,r,peak = " + FormatValue(r.F_S_r_peak) + " N, F_S,r,target = " + FormatValue(r.F_S_r_target) +
-               " N, F_Tcyl,r,target = " + FormatValue(r.F_Tcyl_r_target) + " N\n" +
-               "advance per cycle " + FormatValue(100 * r.advance_per_cycle) + " cm, depth reached " +
-               FormatValue(r.depth_reached) + " m, status " + RunStatusName(r.status) + (r.message.empty() ? "" : " (" + r.message + ")") +
-               ", wall time " + FormatValue(r.solver.wall_time_s * 1e3) + " ms\n";
+      report = StageTable(r) + "\n" + WorksText(r) + "IP: Q_T_end = " + Sig4(r.ip.Q_T_end) +
+               " N, Q_S_max = " + Sig4(r.ip.Q_S_max) + " N; F_S,r,peak = " + Sig4(r.F_S_r_peak) +
+               " N, F_S,r,target = " + Sig4(r.F_S_r_target) + " N, F_Tcyl,r,target = " + Sig4(r.F_Tcyl_r_target) +
+               " N\n" + "advance per cycle " + Sig4(100 * r.advance_per_cycle) + " cm, depth reached " +
+               Sig4(r.depth_reached) + " m, status " + RunStatusName(r.status) +
+               (r.message.empty() ? "" : " (" + r.message + ")") + ", wall time " + Sig4(r.solver.wall_time_s * 1e3) +
+               " ms\n";
+      // stage boundaries for the time-series figures: every stage start, named while they stay legible
+      const bool name_all = r.stages.size() <= 18;
+      for (const auto& st : r.stages)
+        markers.push_back({st.t_start, name_all || st.cycle == 1 ? std::string(StageName(st.stage)) : std::string()});
     }
     if (!s.gravity.body.empty()) summary["gravity"]["body"] = s.gravity.body;
 
@@ -247,14 +310,16 @@ void AddRunCommand(CLI::App& app) {
                                 "depth [m]", {{"Q_T", "ip.csv", "2:1"}, {"Q_S", "ip.csv", "3:1"}}, false, false,
                                 "set yrange [*:*] reverse"}, &why);
         } else if (args->stage == "cycle") {
+          const std::string stages = TimeMarkerCommands(markers);
           ok = Plot(args->out, {"forces", "Characteristic forces (cf. Fig. 4a)", "t [s]", "force [N]",
                                 {{"F_S,r", "timeseries.csv", "1:10"}, {"F_Tcyl,r", "timeseries.csv", "1:11"},
-                                 {"Q_T", "timeseries.csv", "1:12"}}}, &why) &&
+                                 {"Q_T", "timeseries.csv", "1:12"}}, false, false, stages}, &why) &&
                Plot(args->out, {"displacements", "Tip and shaft depth (cf. Fig. 4b)", "t [s]", "depth [m]",
-                                {{"cone point", "timeseries.csv", "1:8"}, {"shaft bottom", "timeseries.csv", "1:9"}}},
-                    &why) &&
+                                {{"cone point", "timeseries.csv", "1:8"}, {"shaft bottom", "timeseries.csv", "1:9"}},
+                                false, false, stages}, &why) &&
                Plot(args->out, {"expansion", "Expansion ratios (cf. Fig. 4c)", "t [s]", "ER [-]",
-                                {{"ER_S", "timeseries.csv", "1:4"}, {"ER_T", "timeseries.csv", "1:5"}}}, &why);
+                                {{"ER_S", "timeseries.csv", "1:4"}, {"ER_T", "timeseries.csv", "1:5"}}, false, false,
+                                stages}, &why);
         }
         if (!ok) std::fprintf(stderr, "burrow: warning: figures skipped: %s\n", why.c_str());
       }
@@ -262,11 +327,11 @@ void AddRunCommand(CLI::App& app) {
     if (!args->json.empty()) WriteJson(summary, args->json);
     if (quiet) return;
     if (args->stage == "inputs") {
-      PrintInputs(loaded);
+      PrintInputs(loaded, params, args->sets);
       PrintGravityAndSoil(s);
     } else {
-      std::printf("scene %s at N = %.4g (g = %.4g m/s2)\n\n%s", loaded.path.c_str(), s.gravity.N, s.gravity.g,
-                  report.c_str());
+      std::printf("scene %s at N = %.4g (g = %.4g m/s2)\n%s\n\n%s", loaded.path.c_str(), s.gravity.N, s.gravity.g,
+                  ParamsLine(params).c_str(), report.c_str());
     }
   });
 }

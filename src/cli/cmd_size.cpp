@@ -112,6 +112,10 @@ void AddSizeCommand(CLI::App& app) {
       throw InputError("size --gravity is missing: give the mission gravity as a body (moon, mars, ...), "
                        "a multiple of 9.81 m/s2 (1/6, 0.38) or an acceleration (3.71m/s2)");
     Gravity g = ParseGravity(a->gravity, "size --gravity");
+    if (g.body.empty() && a->gravity.find("m/s") == std::string::npos)  // given as N: warn when it looks like m/s2
+      if (std::string w = GravityNWarning(g.N, "size --gravity", "--gravity 1 or --gravity 9.81m/s2");
+          !w.empty())
+        std::fprintf(stderr, "burrow: warning: %s\n", w.c_str());
     std::string gravity_set = !g.body.empty()                                 ? "gravity.body=" + g.body
                               : a->gravity.find("m/s") != std::string::npos ? "gravity.g=" + FormatValue(g.g)
                                                                               : "gravity.N=" + FormatValue(g.N);

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "common/error.h"
 #include "common/output.h"
 
 namespace burrow::cli {
@@ -21,6 +22,18 @@ std::string ShellQuote(const std::string& s) {
 }
 
 }  // namespace
+
+std::string TimeMarkerCommands(const std::vector<TimeMarker>& markers) {
+  std::ostringstream gp;
+  for (const auto& m : markers) {
+    const std::string t = FormatValue(m.t);
+    gp << "set arrow from first " << t << ", graph 0 to first " << t << ", graph 1 nohead dt 2 lw 1 lc rgb 'gray50' back\n";
+    if (!m.label.empty())
+      gp << "set label " << Quote(m.label) << " at first " << t << ", graph 0.99 rotate by 90 right offset 0.6,0 "
+         << "font 'sans,8' tc rgb 'gray30' back\n";
+  }
+  return gp.str();
+}
 
 bool Plot(const std::string& dir, const PlotSpec& spec, std::string* why) {
   std::ostringstream gp;

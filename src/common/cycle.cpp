@@ -109,7 +109,8 @@ nlohmann::json ToJson(const RunSummary& s) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& r : s.stages)
     stages.push_back({{"name", StageName(r.stage)},      {"cycle", r.cycle},
-                      {"end", StageEndName(r.end)},                    {"t_start", r.t_start},
+                      {"end", StageEndName(r.end)},      {"end_meaning", StageEndMeaning(r.end)},
+                      {"t_start", r.t_start},
                       {"t_end", r.t_end},                {"ER_S_end", r.ER_S_end},
                       {"ER_T_end", r.ER_T_end},          {"tip_advance", r.tip_advance},
                       {"shaft_advance", r.shaft_advance}, {"F_S_r_end", r.F_S_r_end},

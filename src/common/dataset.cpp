@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/output.h"
 
@@ -279,14 +280,7 @@ std::vector<std::string> Quantities(const Dataset& dataset) {
   return out;
 }
 
-std::string DefaultDataDir() {
-  if (const char* env = std::getenv("BURROW_DATA_DIR"); env && *env) return env;
-#ifdef BURROW_DATA_DIR
-  return BURROW_DATA_DIR;
-#else
-  return "data";
-#endif
-}
+std::string DefaultDataDir() { return FindData().data; }
 
 std::string DefaultDatasetPath() { return DefaultDataDir() + "/wang2024.json"; }
 

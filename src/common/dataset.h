@@ -99,8 +99,8 @@ const Observation* FindById(const Dataset& dataset, const std::string& id);
 /// The distinct quantities in file order of first appearance.
 std::vector<std::string> Quantities(const Dataset& dataset);
 
-/// Folder of the shipped data: the BURROW_DATA_DIR environment variable if set and non-empty,
-/// else the compiled-in BURROW_DATA_DIR definition (the source tree's data/), else "data".
+/// Folder of the shipped data: FindData().data (common/data_dir.h): BURROW_DATA_DIR if set and
+/// non-empty, else the installed share/burrow/data next to the executable, else the checkout's data/.
 std::string DefaultDataDir();
 
 /// DefaultDataDir() + "/wang2024.json".

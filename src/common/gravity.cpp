@@ -46,6 +46,13 @@ Gravity GravityFromBody(const std::string& name, const std::string& field) {
                    "; known bodies: " + Join(names, ", "));
 }
 
+std::string GravityNWarning(double N, const std::string& field, const std::string& earth) {
+  if (!(N >= kSuspectN)) return "";
+  const std::string n = FormatValue(N);
+  return field + " = " + n + ": that is " + n + " x 9.81 m/s2 = " + FormatNumber("%.4g", N * kEarthGravity) +
+         " m/s2; for Earth use " + earth + " (N counts multiples of 9.81 m/s2)";
+}
+
 Gravity ParseGravity(const std::string& text, const std::string& field) {
   std::string t = Trim(ToLower(text));
   if (t.empty()) throw InputError(field + " is empty: give a body name, a multiple of g or m/s2");

@@ -29,6 +29,15 @@ Gravity GravityFromN(double N, const std::string& field = "gravity.N");
 Gravity GravityFromG(double g, const std::string& field = "gravity.g");
 Gravity GravityFromBody(const std::string& name, const std::string& field = "gravity.body");
 
+/// [-] gravity.N from which a value looks like an acceleration in m/s2 given as N (Earth's 9.81).
+inline constexpr double kSuspectN = 9.0;
+
+/// The warning for a gravity given as N = g / 9.81 that looks like m/s2 was meant (N >= kSuspectN),
+/// naming `field` and saying how Earth's gravity is written (`earth`), or "" when N is below that.
+/// Not an error: centrifuge tests run at N = 10-100.
+std::string GravityNWarning(double N, const std::string& field = "gravity.N",
+                            const std::string& earth = "gravity.N = 1 or gravity.g = 9.81");
+
 /// Parses a command-line gravity: a body name ("moon"), a multiple of g ("5", "1/6", "5g"),
 /// or an acceleration with unit ("3.71m/s2").
 Gravity ParseGravity(const std::string& text, const std::string& field = "--gravity");

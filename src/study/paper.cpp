@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "calibration/quantities.h"
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/output.h"
 #include "common/scene.h"
@@ -29,7 +30,6 @@ using nlohmann::json;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-constexpr const char* kDefaultScene = "scenes/paper.toml";
 constexpr const char* kCalibratedParams = "calibrated/wang2024.toml";  // under the data folder
 constexpr int kIpPoints = 68;       // IP curve: 68 depths, 5 mm apart for the 0.34 m of the study
 constexpr int kAnchorPoints = 100;  // Fig. 7: F(ER) at 101 expansion ratios
@@ -104,20 +104,15 @@ void CollectNonFinite(json& j, const std::string& path, std::vector<std::string>
   }
 }
 
-/// The calibrated parameter file shipped with the data, or "" when there is none yet.
+/// The calibrated parameter file shipped with the data (installed or the checkout's, common/data_dir.h),
+/// or "" when there is none. Not the working directory's: the defaults do not depend on where the
+/// command is run from.
 std::string DefaultParamsFile() {
-  std::string local = std::string("data/") + kCalibratedParams;
-  if (fs::exists(local)) return local;
-  std::string shipped = DefaultDataDir() + "/" + kCalibratedParams;
-  if (fs::exists(shipped)) return shipped;
-  return "";
+  std::string p = ShippedParamsFile();
+  return p.empty() ? p : ShortPath(p);
 }
 
-std::string DefaultSceneFile() {
-  if (fs::exists(kDefaultScene)) return kDefaultScene;
-  std::string shipped = DefaultDataDir() + "/../" + kDefaultScene;
-  return fs::exists(shipped) ? shipped : kDefaultScene;
-}
+std::string DefaultSceneFile() { return ShortPath(ShippedSceneFile()); }
 
 /// The ROM's cycle at one level, with the time series, the IP curve and the shaft anchor curve.
 void RunLevel(PaperLevel& L, int index, double record_interval) {
@@ -216,9 +211,11 @@ PaperResult RunPaper(const PaperOptions& a, const ProgressFn& progress) {
     L.N = L.loaded.scene.gravity.N;
     levels.push_back(std::move(L));
   }
+  const DataLocation data = FindData();
+  say("burrow paper: shipped files from " + DataOriginText(data));
   if (res.uncalibrated)
-    say(Line("burrow: warning: no calibrated parameters (data/%s not found): running the scene's uncalibrated "
-             "defaults", kCalibratedParams));
+    say(Line("burrow: warning: no calibrated parameters (%s/%s not found): running the scene's uncalibrated "
+             "defaults", data.data.c_str(), kCalibratedParams));
 
   // the model at each gravity
   for (size_t i = 0; i < levels.size(); ++i) {
@@ -288,6 +285,7 @@ PaperResult RunPaper(const PaperOptions& a, const ProgressFn& progress) {
                  {"parameters", parameters},
                  {"overrides", a.sets},
                  {"dataset", ds.path},
+                 {"data_dir", {{"path", data.root}, {"origin", DataOriginText(data)}}},
                  {"tolerance", a.tolerance},
                  {"levels", json::array()},
                  {"comparison", json::array()},
@@ -331,6 +329,7 @@ std::string PaperReport(const PaperResult& res, const std::vector<std::string>& 
      << "\n"
      << (a.sets.empty() ? "" : "- overrides: `" + Join(a.sets, "`, `") + "`\n")
      << "- published values: `" << ds.path << "` (" << ds.citation << ")\n"
+     << "- shipped files from: " << DataOriginText(FindData()) << "\n"
      << "- tolerance for `within` on single published numbers: " << FormatValue(100 * a.tolerance)
      << " %; ranges, bounds and categories must hold exactly\n\n"
      << "## Comparison\n\n"
