@@ -25,6 +25,7 @@ std::string ShellQuote(const std::string& s) {
 
 std::string TimeMarkerCommands(const std::vector<TimeMarker>& markers) {
   std::ostringstream gp;
+  if (!markers.empty()) gp << "set key outside right top\n";  // the labels take the top of the graph
   for (const auto& m : markers) {
     const std::string t = FormatValue(m.t);
     gp << "set arrow from first " << t << ", graph 0 to first " << t << ", graph 1 nohead dt 2 lw 1 lc rgb 'gray50' back\n";

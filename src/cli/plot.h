@@ -21,7 +21,8 @@ struct TimeMarker {
 };
 
 /// gnuplot commands for PlotSpec::extra: a dashed vertical line at each marker, its label written
-/// upwards along it at the top of the graph.
+/// upwards along it at the top of the graph; the key moves outside, right of the graph, to leave
+/// the labels room.
 std::string TimeMarkerCommands(const std::vector<TimeMarker>& markers);
 
 /// Writes DIR/NAME.gp and renders DIR/NAME.png and DIR/NAME.svg. Returns false (and the reason in
