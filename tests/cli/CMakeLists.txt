@@ -16,3 +16,9 @@ burrow_add_test(golden_test SOURCES golden_test.cpp LIBS nlohmann_json::nlohmann
 add_dependencies(golden_test burrow)
 burrow_add_test(size_cli_test SOURCES size_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(size_cli_test burrow)
+# the installed tool: cmake --install to a temporary prefix, burrow paper from /tmp finds the
+# installed files; the build-tree binary from /tmp finds the checkout (install_test.cmake)
+add_test(NAME install_test
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DBUILD_BURROW=$<TARGET_FILE:burrow> -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(install_test PROPERTIES TIMEOUT 600 LABELS asan_slow)

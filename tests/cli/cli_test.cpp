@@ -218,7 +218,7 @@ TEST(Cli, CalibrateAgainstSummariesRecoversTheirParameter) {
   fs::path dir = TempDir("summaries");
   fs::create_directories(dir);
   for (const char* N : {"1", "5"}) {
-    Result r = Burrow(std::string("run scenes/paper.toml --set soil.phi=43 --set gravity.N=") + N + " --json " +
+    Result r = Burrow(std::string("run scenes/paper.toml --no-params --set soil.phi=43 --set gravity.N=") + N + " --json " +
                       (dir / (std::string("s") + N + ".json")).string());
     ASSERT_EQ(r.status, 0) << r.err;
   }
@@ -468,4 +468,24 @@ TEST(Cli, BenchWorkPrecisionAcrossEngines) {
   EXPECT_THAT(r.err, HasSubstr("--variant needs --reference"));
   EXPECT_EQ(Lines(r.err), 1) << r.err;
   fs::remove_all(dir);
+}
+
+TEST(Cli, RunNamesItsParameterSetExplainsStageEndsAndWarnsOnGravityInMs2) {
+  Result r = Burrow("run scenes/paper.toml --set gravity.N=9.81");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("parameters: data/calibrated/wang2024.toml (the study's calibrated set"));
+  EXPECT_THAT(r.out, HasSubstr("ends:\n  C1             the shaft anchor reached its target force F_S,r,target"));
+  EXPECT_THAT(r.err, HasSubstr("burrow: warning: gravity.N = 9.81: that is 9.81 x 9.81 m/s2"));
+  EXPECT_THAT(r.err, HasSubstr("for Earth use gravity.N = 1 or gravity.g = 9.81"));
+  Result d = Burrow("run scenes/paper.toml --no-params --set gravity.g=9.81 --json -");
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_EQ(d.err, "");  // gravity.g = 9.81 is Earth: no warning
+  auto j = nlohmann::json::parse(d.out);
+  EXPECT_EQ(j["stages"][0]["end_meaning"], "the shaft anchor reached its target force F_S,r,target");
+  Result n = Burrow("run scenes/paper.toml --no-params");
+  EXPECT_THAT(n.out, HasSubstr("parameters: scene defaults"));
+  Result in = Burrow("run scenes/paper.toml --stage inputs");
+  EXPECT_THAT(in.out, testing::ContainsRegex("soil.G_ref +[0-9.e+]+ +Pa +parameter file"));
+  Result both = Burrow("run scenes/paper.toml --no-params --params data/calibrated/wang2024.toml");
+  EXPECT_EQ(both.status, 2);
 }
