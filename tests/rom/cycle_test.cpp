@@ -147,6 +147,38 @@ TEST(Cycle, TightAndLooseTolerancesAgree) {
 // solution (durations against the cycle's, forces against F_S,r,peak, works against W_tot,
 // expansion ratios and advances absolute, per cone diameter): the guard of any change to the
 // integration (method, tolerances, step control, interpolation) made for speed (bench/README.md).
+// The works' bookkeeping over several cycles: the stage works of each cycle add up to that cycle's
+// W_tot, and all stage works to the run's W_tot. A cycle's W_tot is the growth of W_tot from the run
+// of k - 1 cycles to the run of k cycles (the first k cycles of a run do not depend on how many follow).
+TEST(Cycle, StageWorksAddUpToWtotPerCycleAndInAll) {
+  const std::string root = BURROW_SOURCE_DIR;
+  auto scene = [&](int cycles) {
+    return LoadSceneWithParams(root + "/scenes/paper.toml", {root + "/data/calibrated/wang2024.toml"},
+                               {"gravity.body=mars", "cycle.cycles=" + std::to_string(cycles)})
+        .scene;
+  };
+  RunSummary r = RunCycles(scene(3));
+  ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+  ASSERT_EQ(r.cycles_completed, 3);
+  ASSERT_EQ(r.stages.size(), 18u);
+  double previous_total = 0.0, all_stages = 0.0;
+  for (int k = 1; k <= 3; ++k) {
+    RunSummary first_k = k == 3 ? r : RunCycles(scene(k));
+    ASSERT_EQ(first_k.status, RunStatus::Ok) << first_k.message;
+    const double cycle_total = first_k.work.total() - previous_total;
+    double cycle_stages = 0.0;
+    for (const auto& st : r.stages)
+      if (st.cycle == k) cycle_stages += st.work;
+    EXPECT_GT(cycle_total, 0.0) << "cycle " << k;
+    EXPECT_NEAR(cycle_stages, cycle_total, 1e-9 * cycle_total) << "cycle " << k;
+    all_stages += cycle_stages;
+    previous_total = first_k.work.total();
+  }
+  const Works& w = r.work;
+  EXPECT_NEAR(all_stages, w.total(), 1e-9 * w.total());
+  EXPECT_NEAR(w.W_SE + w.W_TP + w.W_TO + w.W_TAE + w.W_SC + w.W_SR + w.W_TAC, w.total(), 1e-12 * w.total());
+}
+
 TEST(Cycle, DefaultTolerancesMatchATightSolutionStageByStage) {
   const std::string root = BURROW_SOURCE_DIR;
   for (const char* N : {"1/6", "1", "15"}) {
