@@ -7,5 +7,5 @@ add_library(burrow_calibration
   sizing.cpp
 )
 add_library(burrow::calibration ALIAS burrow_calibration)
-target_include_directories(burrow_calibration PUBLIC ${PROJECT_SOURCE_DIR})
+burrow_include_root(burrow_calibration ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC)
 target_link_libraries(burrow_calibration PUBLIC burrow::rom burrow::common PRIVATE NLopt::nlopt_cxx Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)

@@ -14,3 +14,17 @@ function(burrow_add_test name)
     gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
+
+# burrow_include_root(TARGET DIR): TARGET's headers are included as "NAME/x.h", NAME the last part
+# of DIR. The include root handed to dependants is a build-tree folder holding only a link NAME ->
+# DIR, so a target sees the headers of the layers it links and no others: a wrong-way include
+# (the DEM including the ROM, a library including the CLI) fails to compile.
+function(burrow_include_root target dir scope)
+  get_filename_component(name ${dir} NAME)
+  set(root ${PROJECT_BINARY_DIR}/include/${target})
+  file(MAKE_DIRECTORY ${root})
+  if(NOT EXISTS ${root}/${name})
+    file(CREATE_LINK ${dir} ${root}/${name} SYMBOLIC)
+  endif()
+  target_include_directories(${target} ${scope} ${root})
+endfunction()

@@ -16,5 +16,5 @@ add_library(burrow_dem
   bed_io.cpp
 )
 add_library(burrow::dem ALIAS burrow_dem)
-target_include_directories(burrow_dem PUBLIC ${PROJECT_SOURCE_DIR})
+burrow_include_root(burrow_dem ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC)
 target_link_libraries(burrow_dem PUBLIC burrow::common PRIVATE OpenMP::OpenMP_CXX)

@@ -19,3 +19,4 @@ add_executable(burrow
 )
 target_link_libraries(burrow PRIVATE OpenMP::OpenMP_CXX burrow::rom burrow::study burrow::calibration burrow::dem burrow::common CLI11::CLI11)
 target_compile_definitions(burrow PRIVATE BURROW_VERSION="${PROJECT_VERSION}")
+burrow_include_root(burrow ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE)

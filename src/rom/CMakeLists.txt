@@ -10,6 +10,6 @@ add_library(burrow_rom
   sweep.cpp
 )
 add_library(burrow::rom ALIAS burrow_rom)
-target_include_directories(burrow_rom PUBLIC ${PROJECT_SOURCE_DIR}/src)
+burrow_include_root(burrow_rom ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC)
 target_link_libraries(burrow_rom PUBLIC burrow::common GSL::gsl SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial
                                  PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus)

@@ -9,6 +9,6 @@ add_library(burrow_study
   scaling_check.cpp
 )
 add_library(burrow::study ALIAS burrow_study)
-target_include_directories(burrow_study PUBLIC ${PROJECT_SOURCE_DIR}/src)
+burrow_include_root(burrow_study ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC)
 target_compile_definitions(burrow_study PRIVATE BURROW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(burrow_study PUBLIC burrow::calibration burrow::dem burrow::rom burrow::common)

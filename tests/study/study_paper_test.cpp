@@ -29,7 +29,10 @@ TEST(StudyPaper, RowsFollowFromTheLevelsAndTheDataset) {
   std::vector<std::string> progress;
   const study::PaperResult res = study::RunPaper(Options(), [&](const std::string& l) { progress.push_back(l); });
   ASSERT_EQ(res.levels.size(), 6u);
-  EXPECT_EQ(progress.size(), 6u);  // one line per gravity, no warning
+  // one line per gravity and none with a warning (the first names the data it used)
+  ASSERT_EQ(progress.size(), 7u);
+  EXPECT_NE(progress[0].find("shipped files from"), std::string::npos) << progress[0];
+  for (const auto& line : progress) EXPECT_EQ(line.find("warning"), std::string::npos) << line;
   const std::vector<double> N = {1.0 / 6.0, 1.0 / 3.0, 1.0, 5.0, 10.0, 15.0};
   for (size_t i = 0; i < 6; ++i) {
     EXPECT_NEAR(res.levels[i].N, N[i], 1e-12);
