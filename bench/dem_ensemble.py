@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The DEM's own scatter (issue 9): the compact cycle with several packings (dem.seed; 1/6 and 15 g:
+"""The DEM's own scatter: the compact cycle with several packings (dem.seed; 1/6 and 15 g:
 1-3, 1 g: 1-4, the same resolution) and at 1 g at three resolutions, against which the ROM's error
 against the DEM is read.
 

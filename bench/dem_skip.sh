@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The skip options of the DEM (issue 8, docs/dem_cycle.md "Skipping what a scene doesn't need"):
+# The skip options of the DEM (docs/dem_cycle.md "Skipping what a scene doesn't need"):
 # what each saves in time and what it changes in the forces, in one run on bench/dem_skip.toml
 # (~3,000 grains, 1 thread, OMP_WAIT_POLICY=passive):
 #   (a) the probe installed by the IP against wished in place: installation time; the radial force
@@ -118,7 +118,7 @@ load1 = open("/proc/loadavg").read().split()[:3]
 
 med = statistics.median
 L = []
-L.append("# bench/dem_skip.sh: what the DEM's skip options save and change (issue 8)")
+L.append("# bench/dem_skip.sh: what the DEM's skip options save and change")
 L.append(f"scene bench/dem_skip.toml: {bed['bed']['particles']} grains, 1 thread, OMP_WAIT_POLICY=passive, "
          f"{repeats} repeat(s), medians; {time.strftime('%Y-%m-%d %H:%M')}, {time.time() - t_start:.0f} s in all")
 L.append(f"load average (1, 5, 15 min) before {' '.join(load0)}, after {' '.join(load1)} "

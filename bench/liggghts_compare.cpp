@@ -1,5 +1,5 @@
-// Side-by-side speed comparison of burrow's DEM against LIGGGHTS 3.8 on the same settled bed
-// (issue 7). Three subcommands; bench/liggghts_compare.sh runs them and LIGGGHTS in one go.
+// Side-by-side speed comparison of burrow's DEM against LIGGGHTS 3.8 on the same settled bed.
+// Three subcommands; bench/liggghts_compare.sh runs them and LIGGGHTS in one go.
 //
 //   liggghts_compare prepare <dir>            settle a ~40,000-grain bed in the chamber, save <dir>/bed.txt
 //   liggghts_compare relax <dir> <q> <f>      q overdamped + f free steps on the saved bed, save it again
@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "dem_reference/bed.h"
+#include "dem_reference/contact.h"
 #include "dem_reference/engine.h"
 #include "dem_reference/liggghts_deck.h"
 
@@ -72,6 +73,7 @@ Geometry Contacts(const DemModel& m, const DemState& s) {
   Geometry g;
   const int N = s.size();
   // all pairs via a coarse grid (not the engine's list: independent count)
+  const ContactLaw law = MakeContactLaw(m.grain);  // the engine's Hertz law for the virial
   const double h = 2.0 * kRmax;
   const int nxy = int(2 * kChamber / h) + 3;
   double top = 0;
@@ -98,7 +100,7 @@ Geometry Contacts(const DemModel& m, const DemState& s) {
             if (delta <= 0) continue;
             ++g.pair;
             double R_eff = s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]);
-            double Fn = 4.0 / 3.0 * m.grain.E_eff * std::sqrt(R_eff * delta) * delta;
+            double Fn = HertzElasticForce(HertzStiffness(law, R_eff, delta), delta);
             g.virial += Fn * d;  // r . F with F along r
           }
     if (s.z[i] < s.radius[i]) ++g.floor;

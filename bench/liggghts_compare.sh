@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# burrow's DEM against LIGGGHTS 3.8 on the same settled 40,000-grain bed, in one run (issue 7).
+# burrow's DEM against LIGGGHTS 3.8 on the same settled 40,000-grain bed, in one run.
 # Runs burrow on 1 and 2 OpenMP threads and LIGGGHTS with mpirun -np 1 and -np 2, the same number of
 # steps from the same saved bed, each `repeats` times (interleaved, so load changes hit all four
 # alike), and writes bench/results/liggghts_compare.md and .json with medians and ratios.

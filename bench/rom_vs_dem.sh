@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every ROM-against-DEM result of issue 9 (docs/rom_vs_dem.md) from the DEM reference
+# Regenerates every ROM-against-DEM result (docs/rom_vs_dem.md) from the DEM reference
 # data in data/dem/ (scripts/dem_reference_data.sh makes it; this script runs only the ROM, ~1-2 min):
 #   bench/results/rom_vs_dem/             the cycle at 1/6, 1, 15 g, the scene's ROM defaults
 #   bench/results/rom_vs_dem_calibrated/  the same with the DEM-calibrated set (1 g held out)

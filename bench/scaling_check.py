@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Scaling check (issue 9): the study's Table 2 says forces scale with N, velocities with N^(1/2) and
+"""Scaling check: the study's Table 2 says forces scale with N, velocities with N^(1/2) and
 energies with N. For each engine, each quantity X measured at N is normalised as
     X(N) / (X(1 g) N^k)
 (1 = perfect Table 2 scaling) and the largest deviation from 1 is reported, next to the study's.

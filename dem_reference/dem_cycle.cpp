@@ -185,7 +185,7 @@ bool DemCycleMachine::Loads(double t, double dt, const std::vector<PartLoad>& lo
   power.retraction = std::abs(Q_S * cy.retraction_velocity);
   AddWorks(works_, WorkRates(stage_, power), dt);
   if (setup_.record_every > 0 && (steps_ - 1) % setup_.record_every == 0) {
-    DemCycleSample s;
+    CycleSample s;
     s.t = t - t0_;
     s.stage = stage_;
     s.ER_S = p.u_S / setup_.dims.shaft_radius;
@@ -194,7 +194,7 @@ bool DemCycleMachine::Loads(double t, double dt, const std::vector<PartLoad>& lo
     s.v_T = v_T;
     s.z_tip = surface_ - p.z_cone_point;
     s.z_shaft = surface_ - p.z_shaft_bottom;
-    s.x_cone = p.x_cone;
+    s.x_TO = p.x_cone;
     s.F_S_r = f_.F_S;
     s.F_Tcyl_r = f_.F_T;
     s.Q_T = f_.Q_T;

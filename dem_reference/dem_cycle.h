@@ -53,18 +53,6 @@ struct DemCycleSetup {
   Stage last_stage = Stage::TAC;  ///< the machine stops after this stage (burrow dem --stage se: SE)
 };
 
-/// One time-series row (the columns of burrow run's timeseries.csv).
-struct DemCycleSample {
-  double t = 0.0;  ///< [s] since the cycle started
-  Stage stage = Stage::SE;
-  double ER_S = 0.0, ER_T = 0.0;       ///< [-]
-  double v_S = 0.0, v_T = 0.0;         ///< [m/s]
-  double z_tip = 0.0, z_shaft = 0.0;   ///< [m] depths of the cone point and the shaft bottom below the surface
-  double x_cone = 0.0;                 ///< [m] lateral cone offset
-  double F_S_r = 0.0, F_Tcyl_r = 0.0;  ///< [N] filtered anchor radial forces
-  double Q_T = 0.0, Q_S = 0.0, F_x = 0.0;  ///< [N] filtered tip and shaft resistance, lateral cone force
-  double W_tot = 0.0;                  ///< [J]
-};
 
 /// The cycle's stage machine as a ProbeDriver: DemAdvance until it returns kStoppedByObserver (then
 /// finished() says whether the cycle ended or failed). One cycle per machine.
@@ -86,7 +74,7 @@ class DemCycleMachine : public ProbeDriver {
   const Works& works() const { return works_; }
   double F_S_r_target() const { return F_S_target_; }
   double F_Tcyl_r_target() const { return F_T_target_; }
-  const std::vector<DemCycleSample>& samples() const { return samples_; }
+  const std::vector<CycleSample>& samples() const { return samples_; }
   const ProbeController& probe() const { return probe_; }
   /// tip advance [m] since the cycle started
   double tip_advance() const { return setup_.pose0.z_cone_point - probe_.pose().z_cone_point; }
@@ -122,7 +110,7 @@ class DemCycleMachine : public ProbeDriver {
   Works works_;
   StageSnapshot stage_start_;
   std::vector<StageRecord> records_;
-  std::vector<DemCycleSample> samples_;
+  std::vector<CycleSample> samples_;
   long steps_ = 0;
   bool finished_ = false;
   RunStatus status_ = RunStatus::Ok;

@@ -111,7 +111,7 @@ struct DemRunResult {
   ShaftPeakTest peak;
   bool cycle_ran = false;               ///< the stage machine ran (json has the cycle's keys)
   double shaft_advance = 0.0;           ///< [m] of the cycle
-  std::vector<DemCycleSample> samples;  ///< the cycle's time series (dem.record_every)
+  std::vector<CycleSample> samples;  ///< the cycle's time series (dem.record_every)
   std::int64_t cycle_steps = 0;
   double cycle_wall_time_s = 0.0;
   double probe_dt = 0.0;                ///< [s] time step while the probe moves

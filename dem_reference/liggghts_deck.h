@@ -1,4 +1,4 @@
-// LIGGGHTS 3.8 input decks for burrow's DEM scenes (issue 10; docs/liggghts.md). burrow does not
+// LIGGGHTS 3.8 input decks for burrow's DEM scenes (docs/liggghts.md). burrow does not
 // grow a distributed layer of its own: a scene that needs more particles than a 2-core machine can
 // carry is written as a LIGGGHTS deck, run with mpirun on a cluster, and read back
 // (liggghts_results.h).

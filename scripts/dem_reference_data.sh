@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the DEM reference data of data/dem/ (issues 8, 9): the compact burrowing cycle
+# Regenerates the DEM reference data of data/dem/: the compact burrowing cycle
 # (scenes/dem_cycle.toml) at 1/6, 1 and 15 g, each with its summary, time series, peak test, bed
 # report, resolved scene and a provenance file (command, version, commit, wall time, machine);
 # the work-precision set wp/*, the initial penetration alone ip/* (bench/dem_skip.toml) and the
@@ -26,7 +26,7 @@ declare -A SETS=(
   [N15]="--set gravity.N=15 --set dem.stiffness_scale=0.012 --set dem.probe_stiffness_scale=0.4"
   # 1 g with the 15 g run's stiffness while the probe moves: what the stiffness choice does to the forces
   [N1_G0.4]="--set gravity.N=1 --set dem.probe_stiffness_scale=0.4"
-  # the work-precision set (issue 9, bench/work_precision_engines.py): N1 at other resolutions and
+  # the work-precision set (bench/work_precision_engines.py): N1 at other resolutions and
   # skip options; wp/ps0.64 (twice as many grains) is the finest, wp/seed2 gives the packing noise
   [wp/default]="--set gravity.N=1"
   [wp/ps0.64]="--set gravity.N=1 --set dem.particle_scale=0.64"
@@ -39,12 +39,12 @@ declare -A SETS=(
   [wp/seed2]="--set gravity.N=1 --set dem.seed=2"
   [wp/seed3]="--set gravity.N=1 --set dem.seed=3"
   [wp/seed4]="--set gravity.N=1 --set dem.seed=4"
-  # the initial penetration alone (issue 9, side by side with the ROM's IP forces): the skip
+  # the initial penetration alone (side by side with the ROM's IP forces): the skip
   # benchmark's scene (a 12 mm cone pushed 25 mm at 0.4 m/s, ~3,200 grains), 1/6, 1 and 15 g
   [ip/N1_6]="--stage ip --set gravity.N=1/6"
   [ip/N1]="--stage ip --set gravity.N=1"
   [ip/N15]="--stage ip --set gravity.N=15 --set dem.stiffness_scale=0.012"
-  # the shaft expansion alone (issue 9): the compact cycle's scene and set-up per gravity, to the
+  # the shaft expansion alone: the compact cycle's scene and set-up per gravity, to the
   # end of SE (the peak test, then SE's force increments)
   [se/N1_6]="--stage se --set gravity.N=1/6 --set dem.probe_stiffness_scale=0.02"
   [se/N1]="--stage se --set gravity.N=1"

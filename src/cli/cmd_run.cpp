@@ -128,7 +128,7 @@ nlohmann::json InputsSummary(const Scene& s) {
   nlohmann::json j = {
       {"engine", "rom"},
       {"gravity", {{"g", s.gravity.g}, {"N", s.gravity.N}}},
-      {"status", "inputs_only"},
+      {"status", RunStatusName(RunStatus::InputsOnly)},
       {"soil", {{"rho_b", BulkDensity(s.soil)}, {"void_ratio", VoidRatio(s.soil)}}},
       {"soil_state",
        {{"cone_tip", SoilJson(SoilStateAt(s.soil, s.gravity, d.cone_tip))},
@@ -225,7 +225,7 @@ void AddRunCommand(CLI::App& app) {
       double peak = rom::ShaftPeakForce(shaft, s.rom), target = ShaftAnchorTarget(s.cycle, peak);
       summary = {{"engine", "rom"},
                  {"gravity", {{"g", s.gravity.g}, {"N", s.gravity.N}}},
-                 {"status", "targets_only"},
+                 {"status", RunStatusName(RunStatus::TargetsOnly)},
                  {"ip", {{"depth", s.ip.depth}, {"Q_T_end", ip.Q_T()}, {"Q_S_max", ip.Q_S()}}},
                  {"F_S_r_peak", peak},
                  {"F_S_r_target", target},
@@ -272,7 +272,7 @@ void AddRunCommand(CLI::App& app) {
       if (!args->out.empty()) {
         opt.record_interval = args->record_interval;
         ts << kTimeSeriesHeader;
-        rec = [&ts](const rom::CycleSample& x) {
+        rec = [&ts](const CycleSample& x) {
           ts << FormatValue(x.t) << ',' << x.cycle << ',' << StageName(x.stage) << ',' << FormatValue(x.ER_S) << ','
              << FormatValue(x.ER_T) << ',' << FormatValue(x.v_S) << ',' << FormatValue(x.v_T) << ','
              << FormatValue(x.z_tip) << ',' << FormatValue(x.z_shaft) << ',' << FormatValue(x.F_S_r) << ','

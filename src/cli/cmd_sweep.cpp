@@ -19,6 +19,7 @@
 #include <tuple>
 
 #include "cli/commands.h"
+#include "cli/cycle_report.h"
 #include "cli/interrupt.h"
 #include "cli/plot.h"
 #include "common/error.h"
@@ -150,6 +151,7 @@ void AddSweepCommand(CLI::App& app) {
     std::vector<std::string> param_files = spec.params_files;
     param_files.insert(param_files.end(), a->params.begin(), a->params.end());
     LoadedScene base = LoadSceneWithParams(spec.scene, param_files, a->sets);
+    WarnAboutGravity(base);  // the base scene only: a gravity sweep sets gravity.N per point on purpose
     std::vector<std::vector<double>> design = rom::SweepDesign(spec);
     std::string header = Header(spec);
     EnsureDirectory(a->out);

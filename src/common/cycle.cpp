@@ -61,6 +61,7 @@ constexpr StatusInfo kStatuses[] = {
     {RunStatus::ParticlesLost, "particles_lost"},
     {RunStatus::Incomplete, "incomplete"},
     {RunStatus::InputsOnly, "inputs_only"},
+    {RunStatus::TargetsOnly, "targets_only"},
     {RunStatus::InvalidScene, "invalid_scene"},
 };
 

@@ -57,6 +57,7 @@ enum class RunStatus {
   ParticlesLost,      ///< a LIGGGHTS run lost grains
   Incomplete,         ///< a LIGGGHTS run ended before its stage did
   InputsOnly,         ///< burrow run --stage inputs: no cycle was run
+  TargetsOnly,        ///< burrow run --stage targets: the anchor targets without the cycle
   InvalidScene,       ///< calibration: the parameter vector made an invalid scene
 };
 /// the summary's "status" word ("ok", "anchor_slip", ...)
@@ -88,6 +89,20 @@ struct StageRecord {
   double v_S_r_mean = 0.0;     ///< [m/s] mean shaft radial velocity (radius change / duration)
   double v_T_r_mean = 0.0;     ///< [m/s] mean tip anchor radial velocity
   double work = 0.0;           ///< [J] all work done in the stage
+};
+
+/// One time-series sample of a cycle, as both engines record it (the columns of timeseries.csv).
+struct CycleSample {
+  double t = 0.0;  ///< [s] since the run's cycles started
+  int cycle = 1;   ///< [-] 1-based cycle number
+  Stage stage = Stage::SE;
+  double ER_S = 0.0, ER_T = 0.0;           ///< [-]
+  double v_S = 0.0, v_T = 0.0;             ///< [m/s] radial wall velocities
+  double z_tip = 0.0, z_shaft = 0.0;       ///< [m] cone-point and shaft-bottom depths below the surface
+  double x_TO = 0.0;                       ///< [m] lateral cone-point offset (the oscillation)
+  double F_S_r = 0.0, F_Tcyl_r = 0.0;      ///< [N] anchor radial forces (the DEM's filtered)
+  double Q_T = 0.0, Q_S = 0.0, F_x = 0.0;  ///< [N] tip resistance, shaft resistance, lateral cone force
+  double W_tot = 0.0;                      ///< [J] work so far
 };
 
 /// The works of eqs. (1)-(6) [J].

@@ -36,19 +36,6 @@ struct CycleOptions {
   double record_interval = 0.0;  ///< [s] time-series sample spacing (0: no time series)
 };
 
-/// One time-series sample (recorded only when asked for).
-struct CycleSample {
-  double t = 0.0;  ///< [s]
-  int cycle = 1;
-  Stage stage = Stage::SE;
-  double ER_S = 0.0, ER_T = 0.0;           ///< [-]
-  double v_S = 0.0, v_T = 0.0;             ///< [m/s] radial wall velocities
-  double z_tip = 0.0, z_shaft = 0.0;       ///< [m] cone-point and shaft-bottom depths
-  double x_TO = 0.0;                       ///< [m] lateral cone-point offset
-  double F_S_r = 0.0, F_Tcyl_r = 0.0;      ///< [N] anchor radial forces
-  double Q_T = 0.0, Q_S = 0.0, F_x = 0.0;  ///< [N] tip resistance, shaft resistance, lateral cone force
-  double W_tot = 0.0;                      ///< [J] work so far
-};
 
 using CycleRecorder = std::function<void(const CycleSample&)>;
 

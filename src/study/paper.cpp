@@ -122,7 +122,7 @@ void RunLevel(PaperLevel& L, int index, double record_interval) {
   std::ostringstream ts;
   double next_keep = -1.0;  // timeseries.csv: one sample per kTimeseriesInterval and every stage change
   Stage last_stage = Stage::TAC;
-  rom::CycleRecorder rec = [&](const rom::CycleSample& x) {
+  rom::CycleRecorder rec = [&](const CycleSample& x) {
     if (x.t >= next_keep || x.stage != last_stage) {
       ts << SampleRow(index, L.N, x);
       next_keep = x.t + kTimeseriesInterval * (1.0 - 1e-9);

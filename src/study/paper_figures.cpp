@@ -39,7 +39,7 @@ std::string TimeseriesHeader() {
          "F_x_N,W_tot_J\n";
 }
 
-std::string SampleRow(int level, double N, const rom::CycleSample& x) {
+std::string SampleRow(int level, double N, const CycleSample& x) {
   std::ostringstream s;
   s << level << ',' << FormatValue(N) << ',' << FormatValue(x.t) << ',' << x.cycle << ',' << StageName(x.stage) << ','
     << FormatValue(x.ER_S) << ',' << FormatValue(x.ER_T) << ',' << FormatValue(x.v_S) << ',' << FormatValue(x.v_T)

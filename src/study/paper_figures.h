@@ -16,7 +16,7 @@ namespace burrow::study {
 /// The header line of timeseries.csv.
 std::string TimeseriesHeader();
 /// One row of timeseries.csv: level index, its N and the sample.
-std::string SampleRow(int level, double N, const rom::CycleSample& x);
+std::string SampleRow(int level, double N, const CycleSample& x);
 
 /// levels.csv: one row per gravity, every number the figures use, raw and Table 2-normalised.
 std::string LevelsCsv(const std::vector<PaperLevel>& levels);

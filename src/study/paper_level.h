@@ -20,7 +20,7 @@ struct PaperLevel {
   RunSummary run;     ///< the ROM's cycle
   std::vector<rom::PenetrationForces> ip;   ///< Figs. 5, 6: the IP curve
   std::vector<double> anchor_ER, anchor_F;  ///< Fig. 7: quasi-static shaft force [N] against ER_S after IP
-  std::vector<rom::CycleSample> tpo;        ///< Fig. 9: TPO samples of cycle 1
+  std::vector<CycleSample> tpo;        ///< Fig. 9: TPO samples of cycle 1
   std::string timeseries;                   ///< rows of timeseries.csv (no header)
 
   /// The first-cycle record of stage s, or nullptr.

@@ -1,4 +1,4 @@
-// The round trip to LIGGGHTS (issue 10, docs/liggghts.md): burrow's DEM settles the tiny bed of
+// The round trip to LIGGGHTS (docs/liggghts.md): burrow's DEM settles the tiny bed of
 // scenes/liggghts_ip.toml and pushes the cone 25 mm into it; the same settled bed is exported as a
 // LIGGGHTS deck, run with mpirun -np 2 (14,412 steps), imported, and the cone force compared with
 // burrow's within the bands below. About 2 minutes on 2 cores; left out of the sanitizer stage

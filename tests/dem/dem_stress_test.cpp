@@ -1,5 +1,5 @@
 // Numerical stress of the DEM engine (dem_reference/engine.h) with extreme but valid settings
-// (issue #12): shear moduli from 1e5 to 1e11 Pa, time_step_safety at both ends of (0, 1], huge and
+// shear moduli from 1e5 to 1e11 Pa, time_step_safety at both ends of (0, 1], huge and
 // tiny gravity, particles spread over astronomical distances, coincident particles. The contract
 // of DemAdvance: every run either completes with a finite state, or stops with a named status
 // (kExcessiveOverlap, kNonFinite) and a message; never a NaN in a state reported as ok, never more

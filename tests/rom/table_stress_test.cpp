@@ -1,4 +1,4 @@
-// Numerical stress over the parameter table (issue 12): a few thousand random scenes, each with
+// Numerical stress over the parameter table: a few thousand random scenes, each with
 // several keys drawn across their whole allowed range (log-uniform where the range spans more
 // than two decades) and gravity from 0.01 to 100 g. A scene that ValidateScene rejects is valid
 // behaviour (a named input error); every accepted scene must run the cycle to "ok" or a named
