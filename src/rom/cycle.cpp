@@ -348,22 +348,11 @@ Method ChooseMethod(const Context& c, const double* y, bool allow_explicit) {
 }
 
 // The explicit method is Cash-Karp 5(4) (six stages, no FSAL) with a cubic Hermite interpolant
-// for its roots, at 0.5x the tolerances. Measured on the calibrated scene at 1/6, 1 and 15 g:
-// instructions per cycle (callgrind, whole benchmark less its fixed 6.4 M of start-up) and the
-// largest error of any stage quantity against a tight solution (test
-// Cycle.DefaultTolerancesMatchATightSolutionStageByStage), every row with the restarts from the
-// last step size:
-//   Dormand-Prince 5(4), Hermite degree 5, 0.2x (before)   8.1 / 9.6 / 11.2 M   5e-5
-//   Dormand-Prince, degree 3 (no extra right-hand sides     7.7 / 9.2 / 10.7 M   2e-5
-//     to build the interpolant), 0.2x;  0.5x               7.1 / 8.3 /  9.6 M   8e-5
-//   Fehlberg 4(5), degree 3, 0.5x                          7.1 / 8.3 /  9.7 M   3e-5
-//   Cash-Karp, degree 3, 0.2x                              6.9 / 8.2 /  9.9 M   4e-5
-//   Cash-Karp, degree 3, 0.5x (this)                       6.5 / 7.6 /  8.6 M   6e-5
-//   Cash-Karp, degree 5, 0.5x                              7.1 / 8.1 /  9.0 M   1.6e-4
-//   Cash-Karp, degree 3, 1.0x                              6.3 / 7.1 /  8.7 M   2.5e-4
-//   ARK4(3)6L, degree 3, 0.5x                              6.7 / 7.8 /  8.8 M   5.5e-4
-// (Bogacki-Shampine 3(2), Sayfy-Aburub 4(3), ARK5(4)8L and Verner 6(5) cost more.) The settle
-// times of SE's increments (a velocity root) are the least accurate quantity in every row.
+// for its roots, at 0.5x the tolerances: of the tables and interpolants measured it took the
+// fewest instructions per cycle with every stage quantity within 6e-5 of a tight solution (test
+// Cycle.DefaultTolerancesMatchATightSolutionStageByStage); the measurements are in
+// bench/results/explicit_method.txt and docs/model.md ("Solver"). The settle times of SE's
+// increments (a velocity root) are the least accurate quantity and set the factor.
 constexpr double kExplicitTolFactor = 0.5;
 constexpr int kExplicitInterpolantDegree = 3;
 // ERKStep's error norm is a root mean square over the vector's length. The factor above was
