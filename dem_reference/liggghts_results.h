@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "common/cycle.h"
+
 namespace burrow::dem {
 
 /// One row of forces.txt: the averages over the out_every steps up to `step`.
@@ -50,5 +54,19 @@ struct LiggghtsIp {
 
 LiggghtsIp LiggghtsIpFromSamples(const std::vector<LiggghtsForceSample>& samples, const std::vector<std::string>& parts,
                                  double surface, double velocity, double dt, int output_every);
+
+/// A finished LIGGGHTS run of a deck written by burrow export liggghts, as burrow's summary.
+struct LiggghtsImport {
+  nlohmann::json summary;  ///< the summary JSON (engine "liggghts", status, bed, ip, solver)
+  std::string ip_csv;      ///< depth_m,Q_T_N,Q_S_N of the initial penetration ("" without one)
+  std::string stage;       ///< the deck's stage ("bed" or "ip")
+  RunStatus status = RunStatus::Ok;  ///< Ok, LiggghtsError, ParticlesLost, NotSettled or Incomplete
+  std::string message;     ///< why, for a status other than Ok
+};
+
+/// Reads DIR/deck.json, the LIGGGHTS log (`log_file`, "" for DIR/log.liggghts) and, for an IP deck,
+/// DIR/forces.txt. Throws InputError naming the file when one is missing or not what the deck
+/// wrote; a run that failed is a status, not an exception.
+LiggghtsImport ImportLiggghtsRun(const std::string& dir, const std::string& log_file);
 
 }  // namespace burrow::dem
