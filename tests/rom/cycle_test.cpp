@@ -6,6 +6,7 @@
 #include <random>
 #include <set>
 
+#include "common/error.h"
 #include "common/params.h"
 #include "common/scene.h"
 
@@ -214,6 +215,29 @@ TEST(Cycle, DefaultTolerancesMatchATightSolutionStageByStage) {
     std::printf("N = %s: largest error %.3g (%s)\n", N, worst, where.c_str());
     EXPECT_LT(worst, 2e-4) << "N = " << N << ": " << where;
   }
+}
+
+// a bad solver option is an input error naming the option before any work, not a solver failure
+TEST(Cycle, InvalidOptionsAreInputErrorsBeforeAnyWork) {
+  Scene s = DefaultScene();
+  CycleOptions o;
+  EXPECT_NO_THROW(ValidateCycleOptions(o));
+  o.rtol = 0.0;
+  try {
+    RunCycles(s, o);
+    ADD_FAILURE() << "rtol = 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rtol = 0"), std::string::npos) << e.what();
+  }
+  o = CycleOptions{};
+  o.max_stage_time = -1.0;
+  EXPECT_THROW(RunCycles(s, o), InputError);
+  o = CycleOptions{};
+  o.atol_velocity = std::nan("");
+  EXPECT_THROW(RunCycles(s, o), InputError);
+  o = CycleOptions{};
+  o.max_steps = 0;
+  EXPECT_THROW(RunCycles(s, o), InputError);
 }
 
 }  // namespace
