@@ -9,6 +9,7 @@ add_library(burrow_dem
   stl.cpp
   liggghts_deck.cpp
   liggghts_results.cpp
+  liggghts_job.cpp
   probe_run.cpp
   dem_cycle.cpp
   dem_run.cpp
