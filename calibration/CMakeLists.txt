@@ -5,6 +5,7 @@ add_library(burrow_calibration
   parameter_space.cpp
   quantities.cpp
   sizing.cpp
+  uncertainty.cpp
 )
 add_library(burrow::calibration ALIAS burrow_calibration)
 burrow_include_root(burrow_calibration ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC)

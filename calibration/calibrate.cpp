@@ -95,35 +95,27 @@ double NloptObjective(unsigned n, const double* x, double* /*grad*/, void* data)
 Sensitivity Analyse(Objective& objective, const ParameterSpace& space, const std::vector<double>& u,
                     std::vector<ParameterEstimate>& est) {
   // central differences of the residuals in the unit cube (one-sided at the bounds)
-  const double h = 1e-3;
-  std::vector<double> r0 = objective.ResidualVector(u);
-  size_t m = r0.size(), n = u.size();
-  Eigen::MatrixXd J(m, n);
-  for (size_t j = 0; j < n; ++j) {
-    std::vector<double> up = u, dn = u;
-    up[j] = std::min(1.0, u[j] + h);
-    dn[j] = std::max(0.0, u[j] - h);
-    std::vector<double> ru = objective.ResidualVector(up), rd = objective.ResidualVector(dn);
-    for (size_t i = 0; i < m; ++i) J(i, j) = (ru[i] - rd[i]) / (up[j] - dn[j]);
-  }
+  std::vector<std::vector<double>> J = ResidualJacobian(objective, u);
+  size_t n = u.size();
+  NormalInverse ni = PseudoInverseOfNormalMatrix(J);
   Sensitivity s;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  for (int i = 0; i < svd.singularValues().size(); ++i) s.singular_values.push_back(svd.singularValues()(i));
+  s.singular_values = ni.singular_values;
   double smax = s.singular_values.empty() ? 0.0 : s.singular_values.front();
   double smin = s.singular_values.empty() ? 0.0 : s.singular_values.back();
   s.condition = smin > 0 ? smax / smin : INFINITY;
   // covariance of u from the pseudo-inverse of J^T J (residuals are already scaled by sigma)
-  Eigen::VectorXd sv = svd.singularValues();
-  Eigen::MatrixXd V = svd.matrixV();
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
-  double cutoff = 1e-8 * std::max(smax, 1e-300);
-  for (int k = 0; k < sv.size(); ++k)
-    if (sv(k) > cutoff) cov += V.col(k) * V.col(k).transpose() / (sv(k) * sv(k));
+  const std::vector<std::vector<double>>& cov = ni.inverse;
+  double cutoff = ni.cutoff;
+  auto column_norm = [&](size_t j) {
+    double q = 0;
+    for (const auto& row : J) q += row[j] * row[j];
+    return std::sqrt(q);
+  };
   s.correlation.assign(n, std::vector<double>(n, 0.0));
   std::vector<double> x = space.ToPhysical(u);
   for (size_t j = 0; j < n; ++j) {
-    double sd_u = std::sqrt(std::max(0.0, cov(j, j)));
-    bool null_direction = J.col(j).norm() <= cutoff;
+    double sd_u = std::sqrt(std::max(0.0, cov[j][j]));
+    bool null_direction = column_norm(j) <= cutoff;
     const auto& p = space.params()[j];
     double dxdu = p.transform == Transform::Log ? x[j] * std::log(p.upper / p.lower) : (p.upper - p.lower);
     est[j].std_error = null_direction ? NAN : sd_u * dxdu;
@@ -134,8 +126,8 @@ Sensitivity Analyse(Objective& objective, const ParameterSpace& space, const std
       s.notes.push_back(p.def->key + ": poorly determined (std error " + FormatValue(sd_u) +
                         " of its search range)");
     for (size_t k = 0; k < n; ++k) {
-      double d = std::sqrt(cov(j, j) * cov(k, k));
-      s.correlation[j][k] = d > 0 ? cov(j, k) / d : (j == k ? 1.0 : 0.0);
+      double d = std::sqrt(cov[j][j] * cov[k][k]);
+      s.correlation[j][k] = d > 0 ? cov[j][k] / d : (j == k ? 1.0 : 0.0);
     }
   }
   for (size_t j = 0; j < n; ++j)
@@ -149,6 +141,49 @@ Sensitivity Analyse(Objective& objective, const ParameterSpace& space, const std
 }
 
 }  // namespace
+
+std::vector<std::vector<double>> ResidualJacobian(Objective& objective, const std::vector<double>& u, double h,
+                                                  std::vector<double>* r0) {
+  std::vector<double> r = objective.ResidualVector(u);
+  size_t m = r.size(), n = u.size();
+  std::vector<std::vector<double>> J(m, std::vector<double>(n, 0.0));
+  for (size_t j = 0; j < n; ++j) {
+    std::vector<double> up = u, dn = u;
+    up[j] = std::min(1.0, u[j] + h);
+    dn[j] = std::max(0.0, u[j] - h);
+    std::vector<double> ru = objective.ResidualVector(up), rd = objective.ResidualVector(dn);
+    for (size_t i = 0; i < m; ++i) J[i][j] = (ru[i] - rd[i]) / (up[j] - dn[j]);
+  }
+  if (r0) *r0 = r;
+  return J;
+}
+
+NormalInverse PseudoInverseOfNormalMatrix(const std::vector<std::vector<double>>& J, double relative_cutoff) {
+  size_t m = J.size(), n = m ? J.front().size() : 0;
+  Eigen::MatrixXd A(m, n);
+  for (size_t i = 0; i < m; ++i)
+    for (size_t j = 0; j < n; ++j) A(i, j) = J[i][j];
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  NormalInverse out;
+  Eigen::VectorXd sv = svd.singularValues();
+  Eigen::MatrixXd V = svd.matrixV();
+  for (int k = 0; k < sv.size(); ++k) out.singular_values.push_back(sv(k));
+  double smax = sv.size() ? sv(0) : 0.0;
+  out.cutoff = relative_cutoff * std::max(smax, 1e-300);
+  Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < sv.size(); ++k)
+    if (sv(k) > out.cutoff) {
+      inv += V.col(k) * V.col(k).transpose() / (sv(k) * sv(k));
+      ++out.rank;
+    }
+  out.V.assign(n, std::vector<double>(static_cast<size_t>(V.cols()), 0.0));
+  out.inverse.assign(n, std::vector<double>(n, 0.0));
+  for (size_t i = 0; i < n; ++i) {
+    for (long k = 0; k < V.cols(); ++k) out.V[i][k] = V(i, k);
+    for (size_t j = 0; j < n; ++j) out.inverse[i][j] = inv(i, j);
+  }
+  return out;
+}
 
 CalibrationSpec LoadCalibrationSpec(const std::string& path) {
   toml::table t;

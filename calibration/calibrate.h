@@ -73,6 +73,24 @@ struct CalibrationResult {
   bool interrupted = false; ///< stopped by the stop callback: the best point so far
 };
 
+/// The Jacobian of the residual vector with respect to the unit-cube coordinates u: central
+/// differences of step `h` (one-sided at the cube's faces), rows = observations, columns =
+/// parameters. `r0`, when given, receives the residuals at u. Costs 2 n + 1 evaluations.
+std::vector<std::vector<double>> ResidualJacobian(Objective& objective, const std::vector<double>& u,
+                                                  double h = 1e-3, std::vector<double>* r0 = nullptr);
+
+/// (J^T J)^+ from Eigen's SVD of J (thin, Jacobi): sum over the singular values above
+/// `relative_cutoff` x the largest of v_k v_k^T / s_k^2. Directions at or below the cutoff (the
+/// targets do not see them) get no variance: the pseudo-inverse, not an inverse.
+struct NormalInverse {
+  std::vector<double> singular_values;            ///< of J, largest first
+  std::vector<std::vector<double>> V;             ///< right singular vectors, column k = V[.][k]
+  std::vector<std::vector<double>> inverse;       ///< (J^T J)^+, n x n
+  int rank = 0;                                   ///< singular values above the cutoff
+  double cutoff = 0.0;                            ///< the absolute cutoff used
+};
+NormalInverse PseudoInverseOfNormalMatrix(const std::vector<std::vector<double>>& J, double relative_cutoff = 1e-8);
+
 using Progress = std::function<void(const HistoryPoint&)>;
 /// Polled before every evaluation; true stops the optimiser, which returns its best point so far.
 using StopRequest = std::function<bool()>;

@@ -81,13 +81,14 @@ struct Candidate {
 void Judge(Candidate& k, const SizingSpec& spec, double depth_to_go) {
   const SizingLimits& L = spec.limits;
   const RunMeasures& m = k.m;
+  const LimitAllowances& A = spec.allowances;
   auto rel = [](double v, double limit) { return limit > 0 ? v / limit - 1.0 : -1.0; };
-  k.c[kForce] = rel(m.F_max(), L.max_force);
-  k.c[kCone] = rel(m.Q_T_max, L.max_cone_force);
+  k.c[kForce] = rel(std::max(m.F_shaft_max * (1 + A.shaft_force), m.F_tip_max * (1 + A.tip_force)), L.max_force);
+  k.c[kCone] = rel(m.Q_T_max * (1 + A.cone_force), L.max_cone_force);
   k.c[kDiameter] = rel(m.D_expanded, L.max_diameter);
   k.c[kMass] = rel(m.mass, L.max_mass);
-  k.c[kEnergy] = rel(m.energy, L.energy_budget);
-  k.c[kCycles] = rel(m.reached ? m.cycles : m.cycles_to_depth, spec.max_cycles);
+  k.c[kEnergy] = rel(m.energy * (1 + A.energy), L.energy_budget);
+  k.c[kCycles] = rel((m.reached ? m.cycles : m.cycles_to_depth) * (1 + A.cycles), spec.max_cycles);
   k.c[kDepth] = m.screened ? 0.0 : (m.reached ? -1.0 : std::max(1e-3, (spec.target_depth - m.depth_reached) / depth_to_go));
   k.violation = *std::max_element(k.c.begin(), k.c.end());
   k.objective = spec.objective == "cycles" ? m.cycles_to_depth : m.energy_to_depth;
@@ -156,7 +157,11 @@ Candidate Evaluate(const Problem& p, const std::vector<double>& x, bool* full_ru
     Judge(k, spec, p.depth_to_go);
     return k;
   }
-  bool certain = over(m1.F_max(), L.max_force, 1.0) || over(m1.Q_T_max, L.max_cone_force, 1.0) ||
+  const LimitAllowances& A = spec.allowances;
+  auto force = [&](const RunMeasures& r) {
+    return std::max(r.F_shaft_max * (1 + A.shaft_force), r.F_tip_max * (1 + A.tip_force));
+  };
+  bool certain = over(force(m1), L.max_force, 1.0) || over(m1.Q_T_max * (1 + A.cone_force), L.max_cone_force, 1.0) ||
                  over(m1.D_expanded, L.max_diameter, 1.0) || over(m1.mass, L.max_mass, 1.0);
   RunMeasures screened = m1;
   if (!certain) {
@@ -171,8 +176,10 @@ Candidate Evaluate(const Problem& p, const std::vector<double>& x, bool* full_ru
       double n = adv > 0 ? p.depth_to_go / adv : 1e9;
       screened.cycles_to_depth = n;
       screened.energy_to_depth = 0.5 * (m1.energy + md.energy) * n;
-      certain = over(screened.F_max(), L.max_force, 1.1) || over(screened.Q_T_max, L.max_cone_force, 1.1) ||
-                n > 1.5 * spec.max_cycles || over(screened.energy_to_depth, L.energy_budget, 1.5);
+      certain = over(force(screened), L.max_force, 1.1) ||
+                over(screened.Q_T_max * (1 + A.cone_force), L.max_cone_force, 1.1) ||
+                n * (1 + A.cycles) > 1.5 * spec.max_cycles ||
+                over(screened.energy_to_depth * (1 + A.energy), L.energy_budget, 1.5);
     }
   } else {
     screened.cycles_to_depth = m1.advance_first > 0 ? p.depth_to_go / m1.advance_first : 1e9;
@@ -333,11 +340,27 @@ SizingStart RunStart(const Scene& field, const SizingSpec& spec, const SizingBox
   return st;
 }
 
+// in the field there is no chamber: the scene's chamber deep and wide enough for the depth
+Scene FieldScene(const Scene& base, const SizingSpec& spec) {
+  Scene field = base;
+  field.chamber.height = std::max(base.chamber.height, 1.5 * spec.target_depth + 0.2);
+  field.chamber.diameter = std::max(base.chamber.diameter, 1.0);
+  field.cycle.target_depth = spec.target_depth;
+  field.cycle.cycles = spec.max_cycles;
+  return field;
+}
+
 std::string ObjectiveText(const std::string& objective, double v) {
   return objective == "cycles" ? Num(v) + " cycles" : Num(v) + " J";
 }
 
 }  // namespace
+
+const PredictionInterval* DesignUncertainty::Find(const std::string& name) const {
+  for (const auto& q : quantities)
+    if (q.name == name) return &q;
+  return nullptr;
+}
 
 const BoxRange* SizingBox::Find(const std::string& key) const {
   for (const auto& r : ranges)
@@ -474,12 +497,7 @@ SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
   SizingBox box = spec.box.ranges.empty() ? DefaultSizingBox(base, L) : spec.box;
   BURROW_ASSERT(box.ranges.size() == 4, "the sizing box has four variables");
 
-  // in the field there is no chamber: make the scene's chamber deep and wide enough for the depth
-  Scene field = base;
-  field.chamber.height = std::max(base.chamber.height, 1.5 * spec.target_depth + 0.2);
-  field.chamber.diameter = std::max(base.chamber.diameter, 1.0);
-  field.cycle.target_depth = spec.target_depth;
-  field.cycle.cycles = spec.max_cycles;
+  Scene field = FieldScene(base, spec);
   double depth_to_go = spec.target_depth - base.ip.depth;
   std::vector<int> free;
   for (int i = 0; i < 4; ++i)
@@ -671,6 +689,19 @@ SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
   }
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;
+}
+
+Scene SizedScene(const Scene& base, const SizingSpec& spec, const std::vector<double>& design) {
+  BURROW_ASSERT(design.size() == 4, "a design has four values");
+  return DesignScene(FieldScene(base, spec), design);
+}
+
+std::vector<double> BaseDesign(const Scene& base, const SizingBox& box) {
+  std::vector<double> x = {base.probe.shaft_diameter, base.probe.shaft_length, base.cycle.target_fraction,
+                           base.cycle.ER_S_max};
+  for (size_t i = 0; i < x.size() && i < box.ranges.size(); ++i)
+    x[i] = std::clamp(x[i], box.ranges[i].lower, box.ranges[i].upper);
+  return x;
 }
 
 std::vector<std::string> DesignOverrides(const SizingResult& r) {

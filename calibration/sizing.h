@@ -8,6 +8,7 @@
 // run side by side and the result says whether they agree (convergence check).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,19 @@ SizingBox DefaultSizingBox(const Scene& base, const SizingLimits& limits);
 /// ER_S_max above --max-expansion).
 void ApplyBoxOverride(SizingBox& box, const std::string& text, const SizingLimits& limits);
 
+/// Relative allowances the search adds to each quantity before its limit is checked: a limit L on
+/// a quantity v holds when v (1 + allowance) <= L. Zero (the default): the nominal run decides.
+/// SizeProbeWithConfidence (calibration/uncertainty.h) sets them to the quantities' relative
+/// prediction half-widths, so that the design keeps its margins at the intervals' upper bounds.
+struct LimitAllowances {
+  double shaft_force = 0.0;  ///< [-] on the largest shaft anchor force
+  double tip_force = 0.0;    ///< [-] on the largest tip anchor force
+  double cone_force = 0.0;   ///< [-] on the largest cone resistance
+  double energy = 0.0;       ///< [-] on W_tot of the run
+  double cycles = 0.0;       ///< [-] on the completed cycles
+  bool any() const { return shaft_force > 0 || tip_force > 0 || cone_force > 0 || energy > 0 || cycles > 0; }
+};
+
 struct SizingSpec {
   double target_depth = 0.0;         ///< [m] cone-point depth to reach (> ip.depth)
   std::string objective = "energy";  ///< "energy" (least W to the depth) or "cycles"
@@ -58,6 +72,7 @@ struct SizingSpec {
   long local_evaluations = 150;      ///< [-] LN_COBYLA budget per start
   std::vector<unsigned> seeds = {1, 2};  ///< one start per seed (two: the convergence check), run in parallel
   SizingBox box;                     ///< empty ranges: DefaultSizingBox
+  LimitAllowances allowances;        ///< added to the quantities before their limits are checked
 };
 
 /// Everything the limits apply to, measured on one run (the maxima over every stage of every cycle).
@@ -92,8 +107,44 @@ struct SizingConstraint {
   std::string unit;
   double value;       ///< the design's value over the whole run [unit]
   double limit;       ///< the limit [unit]
-  double margin;      ///< (limit - value) / limit: >= 0 met
+  double margin;      ///< (limit - value) / limit: >= 0 met; with --confidence at the upper bound
   bool binding;       ///< 0 <= margin < 2 %
+  /// the prediction interval of the value (NaN when no calibration covariance is known; 0 for the
+  /// geometry, which the calibrated parameters do not change)
+  double half_width = std::numeric_limits<double>::quiet_NaN();  ///< [unit] z_P sd
+  double upper = std::numeric_limits<double>::quiet_NaN();       ///< [unit] value + half_width
+  double margin_upper = std::numeric_limits<double>::quiet_NaN();  ///< [-] (limit - upper) / limit
+};
+
+/// The linearised prediction interval of one quantity of the sized design's verification run.
+struct PredictionInterval {
+  std::string name;    ///< "F_shaft_max", "F_tip_max", "Q_T_max", "energy", "cycles"
+  std::string unit;    ///< "N", "J", "-"
+  double value = 0.0;  ///< [unit] the verification run's value (the one its limit is checked on)
+  double sd = 0.0;     ///< [unit] sqrt(g^T Cov g); infinite when a perturbed run failed both ways
+  double half_width = 0.0;  ///< [unit] z_P sd
+  double upper = 0.0;  ///< [unit] value + half_width: exceeded with probability ~1 - P
+  std::vector<double> sensitivity;  ///< [unit per scene-file unit] d value / d parameter, calibration order
+  std::vector<std::string> failed;  ///< parameters whose perturbed runs failed on both sides
+};
+
+/// The calibrated parameters' uncertainty carried to the sized design (calibration/uncertainty.h).
+struct DesignUncertainty {
+  double confidence = 0.0;           ///< [-] P of the one-sided intervals
+  double z = 0.0;                    ///< [-] the normal quantile Phi^-1(P)
+  bool used_for_limits = false;      ///< the limits were checked at the upper bounds (--confidence)
+  std::string calibration;           ///< the calibration file
+  std::vector<std::string> keys;     ///< the calibrated parameters, calibration order
+  std::vector<PredictionInterval> quantities;  ///< F_shaft_max, F_tip_max, Q_T_max, energy, cycles
+  std::vector<std::string> assumptions;  ///< plain-language statements the intervals rest on
+  long observations = 0, parameters = 0, rank = 0;  ///< the calibration's m, p and rank of J
+  double s2 = 0.0;                   ///< [-] SSR / (m - p), the residual variance scaling Cov
+  double step = 0.0;                 ///< [-] finite-difference step, fraction of each search range
+  long runs = 0;                     ///< perturbed whole runs
+  double wall_time_s = 0.0;          ///< [s] covariance and propagation
+  int rounds = 0;                    ///< searches run to meet the limits at the upper bounds
+  std::vector<std::string> round_notes;  ///< one line per search round
+  const PredictionInterval* Find(const std::string& name) const;
 };
 
 struct SizingStart {
@@ -122,6 +173,8 @@ struct SizingResult {
   std::string convergence;         ///< one sentence with both objective values
   long evaluations = 0, full_runs = 0;
   double wall_time_s = 0.0;
+  bool has_uncertainty = false;    ///< `uncertainty` holds the design's prediction intervals
+  DesignUncertainty uncertainty;
 };
 
 /// Sizes the probe of `base` (its gravity, soil, closures) for `spec`. The scene's chamber is
@@ -129,6 +182,13 @@ struct SizingResult {
 /// shaft diameter (neck, tip and cone keep their ratio to it), the shaft length, the SE target
 /// fraction and the shaft expansion limit. Throws InputError for bad input only.
 SizingResult SizeProbe(const Scene& base, const SizingSpec& spec);
+
+/// The scene SizeProbe judges for `design` (box order: shaft diameter [m], shaft length [m], target
+/// fraction [-], ER_S_max [-]): the field chamber, the depth, the cycle limit and the probe scaled.
+Scene SizedScene(const Scene& base, const SizingSpec& spec, const std::vector<double>& design);
+
+/// The base scene's probe as a design (box order), clamped into `box`: the search's starting point.
+std::vector<double> BaseDesign(const Scene& base, const SizingBox& box);
 
 /// The --set assignments (scene-file units) that turn `base` into the sized scene: loading the
 /// base scene with these appended gives `result.scene` exactly (burrow size --out writes it).

@@ -1,12 +1,15 @@
 // burrow size: sizes a probe for a mission gravity and a target depth under a designer's limits.
 // Parses and prints only; the search and the whole-run limits are calibration/sizing.*.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 
 #include "calibration/sizing.h"
+#include "calibration/uncertainty.h"
 #include "cli/commands.h"
+#include "common/data_dir.h"
 #include "common/error.h"
 #include "common/gravity.h"
 #include "common/output.h"
@@ -20,6 +23,23 @@ constexpr int kExitNoDesign = 3;  // the limits cannot be met (documented in doc
 
 std::string Unit(const std::string& u) { return u == "-" ? "" : " " + u; }
 
+std::string Sig(double v) {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : "nan";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+std::string Signed(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%+.1f", v);
+  return b;
+}
+std::string Percent(double P) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g %%", 100 * P);
+  return b;
+}
+
 std::string BoxText(const calibration::SizingBox& box) {
   std::vector<std::string> parts;
   for (const auto& r : box.ranges)
@@ -28,12 +48,81 @@ std::string BoxText(const calibration::SizingBox& box) {
   return Join(parts, ", ");
 }
 
+// "0.95" -> 0.95; anything else (text, 0, 1, outside) is one line naming the flag
+double ParseConfidence(const std::string& text) {
+  double P = 0.0;
+  size_t used = 0;
+  try {
+    P = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    throw InputError("size --confidence = \"" + text + "\": must be a number in (0, 1), e.g. 0.95");
+  calibration::NormalQuantile(P, "size --confidence");
+  return P;
+}
+
+bool SameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return !a.empty() && !b.empty() && std::filesystem::equivalent(a, b, ec) && !ec;
+}
+
+// the calibration behind the shipped parameter set, or "" when it is not next to the data
+std::string ShippedCalibrationFile() {
+  for (const std::string& p : {FindData().root + "/calibration/paper.toml", std::string("calibration/paper.toml")}) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p, ec)) return p;
+  }
+  return "";
+}
+
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json UncertaintyJson(const calibration::DesignUncertainty& u, const calibration::CalibrationCovariance& cov) {
+  nlohmann::json qs = nlohmann::json::array();
+  for (const auto& q : u.quantities) {
+    nlohmann::json sens = nlohmann::json::object();
+    for (size_t j = 0; j < q.sensitivity.size() && j < u.keys.size(); ++j) sens[u.keys[j]] = NumberOrNull(q.sensitivity[j]);
+    qs.push_back({{"name", q.name}, {"unit", q.unit}, {"value", q.value}, {"sd", NumberOrNull(q.sd)},
+                  {"half_width", NumberOrNull(q.half_width)}, {"upper", NumberOrNull(q.upper)}, {"sensitivity", sens},
+                  {"failed_parameters", q.failed}});
+  }
+  nlohmann::json params = nlohmann::json::array();
+  for (size_t j = 0; j < cov.keys.size(); ++j)
+    params.push_back({{"key", cov.keys[j]}, {"unit", cov.units[j]}, {"value", cov.values[j]}, {"std_error", cov.std_error[j]}});
+  return {{"confidence", u.confidence},
+          {"z", u.z},
+          {"one_sided", true},
+          {"used_for_limits", u.used_for_limits},
+          {"calibration", u.calibration},
+          {"params", cov.params_file},
+          {"quantities", qs},
+          {"covariance", {{"observations", cov.observations}, {"parameters", cov.parameters}, {"rank", cov.rank},
+                          {"ssr", cov.ssr}, {"s2", cov.s2}, {"singular_values", cov.singular_values},
+                          {"parameters_at", params}, {"matrix", cov.cov}, {"evaluations", cov.evaluations},
+                          {"wall_time_s", cov.wall_time_s}}},
+          {"step", u.step},
+          {"runs", u.runs},
+          {"rounds", u.rounds},
+          {"round_notes", u.round_notes},
+          {"assumptions", u.assumptions},
+          {"wall_time_s", u.wall_time_s}};
+}
+
 nlohmann::json SizingJson(const calibration::SizingResult& r, const calibration::SizingSpec& spec, const Gravity& g,
                           const std::string& gravity_text) {
   nlohmann::json cons = nlohmann::json::array();
-  for (const auto& c : r.constraints)
-    cons.push_back({{"name", c.name}, {"unit", c.unit}, {"value", c.value}, {"limit", c.limit}, {"margin", c.margin},
-                    {"binding", c.binding}});
+  for (const auto& c : r.constraints) {
+    nlohmann::json j = {{"name", c.name}, {"unit", c.unit}, {"value", c.value}, {"limit", c.limit}, {"margin", c.margin},
+                        {"binding", c.binding}};
+    if (!std::isnan(c.upper)) {
+      j["half_width"] = NumberOrNull(c.half_width);
+      j["upper"] = NumberOrNull(c.upper);
+      j["margin_upper"] = NumberOrNull(c.margin_upper);
+    }
+    cons.push_back(j);
+  }
   nlohmann::json box = nlohmann::json::array();
   for (const auto& b : r.box.ranges)
     box.push_back({{"key", b.key}, {"scene_key", b.scene_key}, {"unit", b.unit}, {"lower", b.lower}, {"upper", b.upper},
@@ -71,7 +160,7 @@ nlohmann::json SizingJson(const calibration::SizingResult& r, const calibration:
 
 void AddSizeCommand(CLI::App& app) {
   struct Args {
-    std::string scene = "scenes/paper.toml", gravity, json, out;
+    std::string scene = "scenes/paper.toml", gravity, json, out, confidence, calibration;
     std::vector<std::string> params, box;
     calibration::SizingSpec spec;
     int starts = 2;
@@ -104,10 +193,16 @@ void AddSizeCommand(CLI::App& app) {
   cmd->add_option("--evaluations", a->spec.global_evaluations, "global (ISRES) evaluations per start (default 600)");
   cmd->add_option("--local-evaluations", a->spec.local_evaluations, "local (COBYLA) evaluations per start (default 150)");
   cmd->add_option("--starts", a->starts, "independent starts, seeds 1..N, run in parallel (default 2)");
+  cmd->add_option("--confidence", a->confidence,
+                  "P in (0, 1): check the limits at the upper bounds of the one-sided P prediction intervals "
+                  "(default: the nominal run; the 0.95 intervals are reported when the calibration is known)");
+  cmd->add_option("--calibration", a->calibration,
+                  "calibration file behind --params (default calibration/paper.toml for the shipped wang2024.toml)");
   cmd->add_option("--json", a->json, "sizing JSON ('-' for stdout)");
   cmd->add_option("--out", a->out, "folder for design.toml (burrow run it), verification.json and sizing.json");
   cmd->callback([a]() {
     // inputs, all checked before anything runs
+    double confidence = a->confidence.empty() ? 0.0 : ParseConfidence(a->confidence);
     if (Trim(a->gravity).empty())
       throw InputError("size --gravity is missing: give the mission gravity as a body (moon, mars, ...), "
                        "a multiple of 9.81 m/s2 (1/6, 0.38) or an acceleration (3.71m/s2)");
@@ -128,11 +223,30 @@ void AddSizeCommand(CLI::App& app) {
     LoadedScene l = LoadSceneWithParams(a->scene, params, {gravity_set});
     a->spec.box = calibration::DefaultSizingBox(l.scene, a->spec.limits);
     for (const auto& b : a->box) calibration::ApplyBoxOverride(a->spec.box, b, a->spec.limits);
+    // the calibration behind the parameters: given, or the shipped one for the shipped set
+    std::string calibration_file = a->calibration;
+    bool shipped = params.size() == 1 && (SameFile(params[0], ShippedParamsFile()) ||
+                                          SameFile(params[0], "data/calibrated/wang2024.toml"));
+    if (calibration_file.empty() && shipped) calibration_file = ShippedCalibrationFile();
+    if (!a->calibration.empty() && params.size() != 1)
+      throw InputError("size --calibration " + a->calibration + ": give its fitted values as one --params file (got " +
+                       std::to_string(params.size()) + ")");
+    if (confidence > 0 && calibration_file.empty())
+      throw InputError("size --confidence " + a->confidence + ": needs the calibration behind the parameters "
+                       "(--calibration FILE; known by default only for data/calibrated/wang2024.toml)");
+    std::unique_ptr<calibration::CalibrationCovariance> cov;
+    if (!calibration_file.empty())
+      cov = std::make_unique<calibration::CalibrationCovariance>(
+          calibration::CalibratedCovariance(calibration_file, params[0]));
+    calibration::ConfidenceSpec cs;
+    cs.confidence = confidence;
 
-    calibration::SizingResult r = calibration::SizeProbe(l.scene, a->spec);
+    calibration::SizingResult r = calibration::SizeProbeWithConfidence(l.scene, a->spec, cov.get(), cs);
 
     // outputs: everything built before anything is written
     nlohmann::json j = SizingJson(r, a->spec, g, a->gravity);
+    if (r.has_uncertainty && cov) j["uncertainty"] = UncertaintyJson(r.uncertainty, *cov);
+    else j["uncertainty"] = nullptr;
     std::string design_toml;
     if (r.feasible) {
       std::vector<std::string> sets = {gravity_set};
@@ -177,11 +291,27 @@ void AddSizeCommand(CLI::App& app) {
     }
     std::printf("design: shaft D_S = %.4f m, d_c = %.4f m, shaft length %.4f m, target fraction %.3f, ER_S_max %.3f,"
                 " mass %.3g kg\n", r.shaft_diameter, r.cone_diameter, r.shaft_length, r.target_fraction, r.ER_S_max, m.mass);
-    std::printf("limits over the whole run (%d cycles to %.4g m, every stage of every cycle):\n", m.cycles, m.depth_reached);
+    const bool intervals = r.has_uncertainty;
+    const calibration::DesignUncertainty& u = r.uncertainty;
+    std::string P = intervals ? Percent(u.confidence) : "";
+    std::printf("limits over the whole run (%d cycles to %.4g m, every stage of every cycle)%s:\n", m.cycles,
+                m.depth_reached,
+                !intervals            ? ""
+                : u.used_for_limits ? (", checked at the upper bounds of the one-sided " + P + " prediction intervals").c_str()
+                                    : (", the one-sided " + P + " prediction intervals reported only").c_str());
     for (const auto& c : r.constraints) {
       if (c.name == "depth") continue;
-      std::printf("  %-15s value %-11.5g limit %-11.5g %-3s margin %+6.1f %%%s\n", c.name.c_str(), c.value, c.limit,
-                  c.unit == "-" ? "" : c.unit.c_str(), 100 * c.margin, c.binding ? "  (binding)" : "");
+      std::string unit = c.unit == "-" ? "" : c.unit;
+      if (intervals && !std::isnan(c.upper)) {
+        std::string value = Sig(c.value) + " +/- " + Sig(c.half_width) + (unit.empty() ? "" : " " + unit) + " (" + P + ")";
+        std::printf("  %-15s %-28s upper %-10s limit %-10s margin at the upper bound %+6.1f %%%s%s\n", c.name.c_str(),
+                    value.c_str(), Sig(c.upper).c_str(), (Sig(c.limit) + (unit.empty() ? "" : " " + unit)).c_str(),
+                    100 * c.margin_upper, u.used_for_limits ? "" : (", nominal " + Signed(100 * c.margin) + " %").c_str(),
+                    c.binding ? "  (binding)" : "");
+      } else {
+        std::printf("  %-15s value %-11.5g limit %-11.5g %-3s margin %+6.1f %%%s\n", c.name.c_str(), c.value, c.limit,
+                    unit.c_str(), 100 * c.margin, c.binding ? "  (binding)" : "");
+      }
     }
     std::printf("  forces reached: shaft anchor %.4g N (cycle %d), tip anchor %.4g N (cycle %d), cone resistance %.4g N\n",
                 m.F_shaft_max, m.F_shaft_cycle, m.F_tip_max, m.F_tip_cycle, m.Q_T_max);
@@ -189,6 +319,30 @@ void AddSizeCommand(CLI::App& app) {
                 " mean %.3g cm\n", m.depth_reached, m.cycles, m.energy, r.verification.energy_per_m, 100 * m.advance_first,
                 100 * m.advance_last, 100 * m.advance_mean);
     std::printf("%s\n", r.limited_by.c_str());
+    if (intervals && cov) {
+      std::printf("prediction intervals (calibration %s at %s: %ld residuals, %ld parameters, rank %ld, s^2 = %.4g; "
+                  "one-sided %s, z = %.4g; %ld perturbed runs, step %.3g of each range, %.1f s%s):\n",
+                  u.calibration.c_str(), cov->params_file.c_str(), u.observations, u.parameters, u.rank, u.s2, P.c_str(),
+                  u.z, u.runs, u.step, u.wall_time_s + cov->wall_time_s,
+                  u.used_for_limits ? (", " + std::to_string(u.rounds) + " search round(s)").c_str() : "");
+      for (const auto& q : u.quantities) {
+        // the parameter whose own variance contributes most: (g_j sd_j)^2
+        size_t top = 0;
+        double best = -1;
+        for (size_t k = 0; k < q.sensitivity.size(); ++k) {
+          double t = std::pow(q.sensitivity[k] * cov->std_error[k], 2);
+          if (std::isfinite(t) && t > best) best = t, top = k;
+        }
+        std::string unit = q.unit == "-" ? "" : " " + q.unit;
+        std::printf("  %-12s %s +/- %s%s (sd %s, upper %s)%s\n", q.name.c_str(), Sig(q.value).c_str(),
+                    Sig(q.half_width).c_str(), unit.c_str(), Sig(q.sd).c_str(), Sig(q.upper).c_str(),
+                    best > 0 ? ("; most from " + u.keys[top]).c_str() : "");
+      }
+      for (const auto& n : u.round_notes) std::printf("  search: %s\n", n.c_str());
+      for (const auto& s : u.assumptions) std::printf("  assumes: %s\n", s.c_str());
+    } else if (!intervals) {
+      std::printf("prediction intervals: none (no calibration known for these parameters; --calibration FILE names it)\n");
+    }
     // Table 2: forces scale with N at fixed geometry; the gravity up to which the force limit holds
     if (a->spec.limits.max_force > 0)
       std::printf("Table 2 reading: F_max/N = %.4g N, so at this design the force limit holds up to N = %.4g\n",

@@ -3,6 +3,8 @@
 // Small depths and budgets keep each test to a few seconds.
 #include "calibration/sizing.h"
 
+#include "calibration/uncertainty.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -171,6 +173,45 @@ TEST(Sizing, DesignOverridesGiveTheSizedScene) {
   RunSummary a = rom::RunCycles(again), b = rom::RunCycles(r.scene);
   EXPECT_EQ(a.work.total(), b.work.total());
   EXPECT_EQ(a.cycles_completed, b.cycles_completed);
+}
+
+// --confidence 0.95: the limits hold at the upper bounds of the design's own intervals, checked by
+// a propagation of its own, and the margins the result reports are those at the upper bounds
+TEST(Sizing, ConfidenceDesignKeepsItsUpperBoundsWithinTheLimits) {
+  Scene base = Base("gravity.body=moon");
+  SizingSpec spec = Small(0.5, 400.0);
+  spec.limits.max_diameter = 0.06;
+  CalibrationCovariance cov = CalibratedCovariance(std::string(BURROW_SOURCE_DIR) + "/calibration/paper.toml",
+                                                   std::string(BURROW_SOURCE_DIR) + "/data/calibrated/wang2024.toml");
+  ConfidenceSpec cs;
+  cs.confidence = 0.95;
+  SizingResult r = SizeProbeWithConfidence(base, spec, &cov, cs);
+  ASSERT_TRUE(r.feasible) << r.message;
+  ASSERT_TRUE(r.has_uncertainty);
+  EXPECT_TRUE(r.uncertainty.used_for_limits);
+  EXPECT_GE(r.uncertainty.rounds, 1);
+  ExpectLimitsHoldOnEveryCycle(r, spec);
+  DesignUncertainty u = PropagateToDesign(cov, r.scene, spec.target_depth, 0.95);
+  const PredictionInterval *shaft = u.Find("F_shaft_max"), *tip = u.Find("F_tip_max");
+  ASSERT_TRUE(shaft && tip);
+  EXPECT_GT(shaft->half_width, 0.0);
+  EXPECT_LE(std::max(shaft->upper, tip->upper), spec.limits.max_force);
+  for (const auto& c : r.constraints) {
+    if (c.name == "depth") continue;
+    EXPECT_FALSE(std::isnan(c.upper)) << c.name;
+    EXPECT_GE(c.margin_upper, 0.0) << c.name;
+    EXPECT_DOUBLE_EQ(c.margin, c.margin_upper) << c.name;
+    EXPECT_GE(c.upper, c.value) << c.name;
+  }
+  // without a confidence the intervals are reported at 0.95 but the nominal run decides
+  SizingResult nominal = SizeProbeWithConfidence(base, spec, &cov, ConfidenceSpec{});
+  ASSERT_TRUE(nominal.feasible) << nominal.message;
+  ASSERT_TRUE(nominal.has_uncertainty);
+  EXPECT_FALSE(nominal.uncertainty.used_for_limits);
+  EXPECT_DOUBLE_EQ(nominal.uncertainty.confidence, 0.95);
+  EXPECT_THROW(SizeProbeWithConfidence(base, spec, nullptr, cs), InputError);  // a confidence needs a covariance
+  cs.confidence = 1.0;
+  EXPECT_THROW(SizeProbeWithConfidence(base, spec, &cov, cs), InputError);
 }
 
 TEST(Sizing, BadSpecIsRefused) {

@@ -101,6 +101,54 @@ TEST(SizeCli, NoDesignExits3WithTheReason) {
   fs::remove_all(dir);
 }
 
+TEST(SizeCli, ConfidenceChecksTheLimitsAtTheUpperBounds) {
+  fs::path dir = TempDir("confidence");
+  Result r = Burrow(std::string("size --gravity moon --depth 0.5 --max-force 400 --max-diameter 0.06 --objective cycles") +
+                    kFast + " --confidence 0.95 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("checked at the upper bounds of the one-sided 95 % prediction intervals"));
+  EXPECT_THAT(r.out, HasSubstr("+/-"));
+  EXPECT_THAT(r.out, HasSubstr("margin at the upper bound"));
+  EXPECT_THAT(r.out, HasSubstr("assumes: linearised"));
+  EXPECT_THAT(r.out, HasSubstr("assumes: the calibration's residual spread stands for the model error"));
+  nlohmann::json j = ReadJson(dir / "sizing.json");
+  ASSERT_TRUE(j["uncertainty"].is_object());
+  EXPECT_TRUE(j["uncertainty"]["used_for_limits"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["uncertainty"]["confidence"].get<double>(), 0.95);
+  EXPECT_EQ(j["uncertainty"]["quantities"].size(), 5u);
+  for (const auto& c : j["constraints"]) {
+    if (c["name"] == "depth") continue;
+    ASSERT_TRUE(c.contains("upper")) << c["name"];
+    EXPECT_LE(c["upper"].get<double>(), c["limit"].get<double>()) << c["name"];
+    EXPECT_GE(c["margin_upper"].get<double>(), 0.0) << c["name"];
+  }
+  fs::remove_all(dir);
+  // without --confidence the shipped set's intervals are reported, not used
+  Result plain = Burrow(std::string("size --gravity moon --depth 0.5 --max-force 400 --objective cycles") + kFast +
+                        " --json -");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  nlohmann::json p = nlohmann::json::parse(plain.out);
+  ASSERT_TRUE(p["uncertainty"].is_object());
+  EXPECT_FALSE(p["uncertainty"]["used_for_limits"].get<bool>());
+}
+
+TEST(SizeCli, BadConfidenceIsRefusedWithOneLine) {
+  fs::path dir = TempDir("badconf");
+  for (const std::string& P : {"0", "1", "1.5", "-0.2", "abc", "0.9x"}) {
+    Result r = Burrow("size --gravity moon --depth 0.5 --max-force 400 --confidence " + P + " --out " + dir.string());
+    EXPECT_EQ(r.status, 2) << P << r.err;
+    EXPECT_TRUE(r.out.empty()) << P;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("--confidence")) << P;
+    EXPECT_THAT(r.err, HasSubstr("(0, 1)")) << P;
+    EXPECT_FALSE(fs::exists(dir)) << P;
+  }
+  // parameters without a known calibration: a confidence cannot be used
+  Result none = Burrow("size --gravity moon --depth 0.5 --params data/calibrated/dem_cycle.toml --confidence 0.9");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_THAT(none.err, HasSubstr("--calibration FILE"));
+}
+
 TEST(SizeCli, BadBoxIsRefusedWithOneLine) {
   fs::path dir = TempDir("badbox");
   for (const std::string& box : {"shaft_diamter=0.01:0.1", "shaft_length=0.3:0.2", "target_fraction=0.5:1.5",

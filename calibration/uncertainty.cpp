@@ -1,0 +1,405 @@
+#include "calibration/uncertainty.h"
+
+#include <gsl/gsl_cdf.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "calibration/objective.h"
+#include "calibration/parameter_space.h"
+#include "common/error.h"
+#include "common/gravity.h"
+#include "common/params.h"
+#include "common/text.h"
+#include "rom/cycle.h"
+
+namespace burrow::calibration {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string Num(double v, int digits = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+// d value / d u of a free parameter at the scene-file value x
+double DxDu(const FreeParameter& p, double x) {
+  return p.transform == Transform::Log ? x * std::log(p.upper / p.lower) : (p.upper - p.lower);
+}
+
+// the quantities of a run the intervals are for: (name, unit, the limit's value, the smooth form
+// whose differences give the sensitivity)
+struct QuantityDef {
+  const char* name;
+  const char* unit;
+  double (*value)(const RunMeasures&);
+  double (*smooth)(const RunMeasures&);
+};
+const QuantityDef kQuantities[] = {
+    {"F_shaft_max", "N", [](const RunMeasures& m) { return m.F_shaft_max; }, [](const RunMeasures& m) { return m.F_shaft_max; }},
+    {"F_tip_max", "N", [](const RunMeasures& m) { return m.F_tip_max; }, [](const RunMeasures& m) { return m.F_tip_max; }},
+    {"Q_T_max", "N", [](const RunMeasures& m) { return m.Q_T_max; }, [](const RunMeasures& m) { return m.Q_T_max; }},
+    {"energy", "J", [](const RunMeasures& m) { return m.energy; }, [](const RunMeasures& m) { return m.energy_to_depth; }},
+    {"cycles", "-", [](const RunMeasures& m) { return static_cast<double>(m.cycles); },
+     [](const RunMeasures& m) { return m.cycles_to_depth; }},
+};
+
+}  // namespace
+
+double NormalQuantile(double P, const std::string& what) {
+  if (!(P > 0.0 && P < 1.0))
+    throw InputError(what + " = " + FormatValue(P) + ": must be in (0, 1) (a probability, e.g. 0.95)");
+  return gsl_cdf_ugaussian_Pinv(P);
+}
+
+LeastSquaresCovariance CovarianceFromJacobian(const std::vector<std::vector<double>>& J, const std::vector<double>& r,
+                                              const std::string& what) {
+  long m = static_cast<long>(r.size()), p = J.empty() ? 0 : static_cast<long>(J.front().size());
+  BURROW_ASSERT(J.size() == r.size(), "one Jacobian row per residual");
+  if (m <= p)
+    throw InputError(what + ": " + std::to_string(m) + " residuals for " + std::to_string(p) +
+                     " parameters: no degrees of freedom left for the residual variance");
+  LeastSquaresCovariance out;
+  for (double x : r) out.ssr += x * x;
+  out.s2 = out.ssr / static_cast<double>(m - p);
+  NormalInverse ni = PseudoInverseOfNormalMatrix(J);
+  out.rank = ni.rank;
+  out.singular_values = ni.singular_values;
+  size_t n = static_cast<size_t>(p);
+  out.cov.assign(n, std::vector<double>(n, 0.0));
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) out.cov[i][j] = out.s2 * 0.5 * (ni.inverse[i][j] + ni.inverse[j][i]);
+  for (size_t k = 0; k < ni.singular_values.size(); ++k)
+    if (!(ni.singular_values[k] > ni.cutoff)) {
+      std::vector<double> v(n);
+      for (size_t i = 0; i < n; ++i) v[i] = ni.V[i][k];
+      out.null_directions.push_back(v);
+    }
+  return out;
+}
+
+CalibrationCovariance CovarianceAt(const CalibrationSpec& spec, const std::string& params_file, const Dataset& dataset) {
+  auto t0 = Clock::now();
+  ParameterSpace space(spec.parameters);
+  // the file must hold the calibration's result: every calibrated key, inside its search range
+  std::set<std::string> given;
+  for (const auto& assignment : ReadParameterFile(params_file))
+    given.insert(Trim(assignment.substr(0, assignment.find('='))));
+  std::vector<std::string> files = spec.params_files;
+  files.push_back(params_file);
+  Scene fitted = LoadSceneWithParams(spec.scene, files).scene;
+  CalibrationCovariance c;
+  c.calibration_file = spec.path;
+  c.params_file = params_file;
+  c.parameter_specs = spec.parameters;
+  c.gravities = spec.gravities;
+  for (const auto& t : spec.targets) c.targets.push_back(t.quantity);
+  for (const auto& p : space.params()) {
+    if (!given.count(p.def->key))
+      throw InputError("parameters " + params_file + ": does not set " + p.def->key + ", a parameter of calibration " +
+                       spec.path + " (not this calibration's result)");
+    double x = *p.def->real(fitted) / p.def->to_si;
+    double tol = 1e-9 * std::max(std::abs(p.lower), std::abs(p.upper));
+    if (x < p.lower - tol || x > p.upper + tol)
+      throw InputError("parameters " + params_file + ": " + p.def->key + " = " + FormatValue(x) + " " + p.def->unit +
+                       " lies outside calibration " + spec.path + "'s search range " + FormatValue(p.lower) + " .. " +
+                       FormatValue(p.upper));
+    c.keys.push_back(p.def->key);
+    c.units.push_back(p.def->unit);
+    c.values.push_back(x);
+    c.dx_du.push_back(DxDu(p, x));
+  }
+  c.u = space.ToUnit(c.values);
+  Objective objective(fitted, space, dataset, spec.targets, spec.gravities);
+  std::vector<double> r0;
+  std::vector<std::vector<double>> J = ResidualJacobian(objective, c.u, c.step, &r0);
+  c.evaluations = objective.evaluations();
+  c.observations = static_cast<long>(r0.size());
+  c.parameters = static_cast<long>(space.size());
+  LeastSquaresCovariance ls = CovarianceFromJacobian(J, r0, "calibration " + spec.path);
+  c.ssr = ls.ssr;
+  c.s2 = ls.s2;
+  c.rank = ls.rank;
+  c.singular_values = ls.singular_values;
+  c.null_directions = ls.null_directions;
+  c.cov_unit = ls.cov;
+  size_t n = space.size();
+  c.cov.assign(n, std::vector<double>(n, 0.0));
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) c.cov[i][j] = c.cov_unit[i][j] * c.dx_du[i] * c.dx_du[j];
+  for (size_t i = 0; i < n; ++i) c.std_error.push_back(std::sqrt(std::max(0.0, c.cov[i][i])));
+  c.wall_time_s = Seconds(t0);
+  return c;
+}
+
+CalibrationCovariance CalibratedCovariance(const std::string& calibration_file, const std::string& params_file) {
+  CalibrationSpec spec = LoadCalibrationSpec(calibration_file);
+  Dataset dataset = LoadDataset(spec.dataset.empty() ? DefaultDatasetPath() : spec.dataset);
+  return CovarianceAt(spec, params_file, dataset);
+}
+
+DesignUncertainty PropagateToDesign(const CalibrationCovariance& cov, const Scene& design, double target_depth,
+                                    double confidence, const PropagationOptions& options) {
+  auto t0 = Clock::now();
+  DesignUncertainty out;
+  out.confidence = confidence;
+  out.z = NormalQuantile(confidence);
+  if (!(options.step > 0.0 && options.step <= 0.25))
+    throw InputError("propagation step = " + FormatValue(options.step) + ": must be in (0, 0.25] of the search range");
+  ParameterSpace space(cov.parameter_specs);
+  size_t n = space.size();
+  BURROW_ASSERT(n == cov.values.size() && cov.cov_unit.size() == n, "the covariance matches its parameters");
+  // the design must carry the calibrated values the covariance was taken at
+  Scene base = design;
+  for (size_t j = 0; j < n; ++j) {
+    const FreeParameter& p = space.params()[j];
+    double x = *p.def->real(base) / p.def->to_si;
+    if (std::abs(x - cov.values[j]) > 1e-9 * std::max(std::abs(cov.values[j]), 1e-300))
+      throw InputError("the design's " + p.def->key + " = " + FormatValue(x) + " " + p.def->unit +
+                       " is not the calibrated value " + FormatValue(cov.values[j]) + " of " + cov.params_file +
+                       " at which the covariance was taken");
+  }
+  out.calibration = cov.calibration_file;
+  out.keys = cov.keys;
+  out.observations = cov.observations;
+  out.parameters = cov.parameters;
+  out.rank = cov.rank;
+  out.s2 = cov.s2;
+  out.step = options.step;
+
+  // the nominal run and 2 p perturbed runs: u_j +/- step (clamped to the cube), side by side
+  std::vector<Scene> scenes(2 * n + 1, base);
+  std::vector<double> du(2 * n, 0.0);
+  for (size_t j = 0; j < n; ++j)
+    for (int side = 0; side < 2; ++side) {
+      double uj = std::clamp(cov.u[j] + (side ? -options.step : options.step), 0.0, 1.0);
+      du[2 * j + side] = uj - cov.u[j];
+      std::vector<double> u = cov.u;
+      u[j] = uj;
+      double x = space.ToPhysical(u)[j];
+      *space.params()[j].def->real(scenes[1 + 2 * j + side]) = x * space.params()[j].def->to_si;
+    }
+  std::vector<RunMeasures> m(scenes.size());
+  std::vector<char> ok(scenes.size(), 0);
+#pragma omp parallel for schedule(dynamic)
+  for (long i = 0; i < static_cast<long>(scenes.size()); ++i) {
+    bool valid = true;
+    try {
+      ValidateScene(scenes[i]);
+    } catch (const InputError&) {
+      valid = false;
+    }
+    if (valid && (i == 0 || du[i - 1] != 0.0)) {
+      m[i] = MeasureRun(scenes[i], rom::RunCycles(scenes[i]), target_depth);
+      ok[i] = m[i].reached;
+    }
+  }
+  out.runs = static_cast<long>(scenes.size());
+  if (!ok[0])
+    throw InputError("the design does not reach " + FormatValue(target_depth) + " m with the calibrated parameters (" +
+                     m[0].status + "): no interval for a run that fails");
+
+  for (const QuantityDef& q : kQuantities) {
+    PredictionInterval pi;
+    pi.name = q.name;
+    pi.unit = q.unit;
+    pi.value = q.value(m[0]);
+    double f0 = q.smooth(m[0]);
+    std::vector<double> g(n, 0.0);  // d smooth / d u
+    bool infinite = false;
+    for (size_t j = 0; j < n; ++j) {
+      size_t up = 1 + 2 * j, dn = 2 + 2 * j;
+      double dup = du[2 * j], ddn = du[2 * j + 1];
+      if (ok[up] && ok[dn] && dup != ddn)
+        g[j] = (q.smooth(m[up]) - q.smooth(m[dn])) / (dup - ddn);
+      else if (ok[up] && dup != 0.0)
+        g[j] = (q.smooth(m[up]) - f0) / dup;
+      else if (ok[dn] && ddn != 0.0)
+        g[j] = (q.smooth(m[dn]) - f0) / ddn;
+      else {
+        pi.failed.push_back(cov.keys[j]);
+        if (cov.cov_unit[j][j] > 0) infinite = true;
+      }
+      pi.sensitivity.push_back(g[j] / cov.dx_du[j]);
+    }
+    double var = 0.0;
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j) var += g[i] * cov.cov_unit[i][j] * g[j];
+    pi.sd = infinite ? std::numeric_limits<double>::infinity() : std::sqrt(std::max(0.0, var));
+    pi.half_width = out.z * pi.sd;
+    pi.upper = pi.value + pi.half_width;
+    // the directions the targets do not see: how much the quantity depends on them
+    for (const auto& v : cov.null_directions) {
+      double d = 0.0;
+      for (size_t j = 0; j < n; ++j) d += g[j] * v[j];
+      double per_tenth = std::abs(d) * 0.1 / std::max(std::abs(pi.value), 1e-300);
+      if (per_tenth > 0.01)
+        out.assumptions.push_back(std::string(q.name) + " changes by " + Num(100 * per_tenth, 2) +
+                                  " % per 0.1 of the search ranges along a direction the calibration's targets do not "
+                                  "see: that uncertainty is not in its interval");
+    }
+    out.quantities.push_back(pi);
+  }
+
+  std::vector<std::string> gravities;
+  for (double N : cov.gravities) gravities.push_back(Num(N));
+  double N = design.gravity.N;
+  double lo = *std::min_element(cov.gravities.begin(), cov.gravities.end());
+  double hi = *std::max_element(cov.gravities.begin(), cov.gravities.end());
+  std::vector<std::string> a = {
+      "linearised: each quantity is taken as linear in the calibrated parameters over their uncertainty (central "
+      "differences of whole runs, step " + Num(options.step) + " of each search range); the largest forces are only "
+      "piecewise smooth (they jump by about one cycle's growth where the cycle count changes)",
+      "the calibration's residual spread stands for the model error: Cov = s^2 (J^T J)^+ with s^2 = SSR / (m - p) = " +
+          Num(cov.s2) + " (m = " + std::to_string(cov.observations) + " residuals, p = " + std::to_string(cov.parameters) +
+          "), residuals independent and normal; the interval holds the parameters' uncertainty, not a new model error",
+      "pseudo-inverse: rank " + std::to_string(cov.rank) + " of " + std::to_string(cov.parameters) +
+          (cov.rank < cov.parameters ? "; directions the targets do not see get no variance" : ""),
+      "the calibration's conditions: fitted at N = " + Join(gravities, ", ") + " on " +
+          std::to_string(cov.targets.size()) + " target quantities of the study's probe; this design at N = " + Num(N) +
+          (N < lo * (1 - 1e-9) || N > hi * (1 + 1e-9) ? " (outside them)" : "") +
+          ", its own size and depth, is an extrapolation the interval does not cover",
+      "one-sided normal bound: upper = value + z sd, z = Phi^-1(" + Num(confidence) + ") = " + Num(out.z) +
+          "; value +/- z sd is a two-sided interval of coverage " + Num(2 * confidence - 1) +
+          "; the energy's and the cycles' sensitivities are those of their forms prorated to the depth"};
+  out.assumptions.insert(out.assumptions.begin(), a.begin(), a.end());
+  for (const auto& q : out.quantities)
+    if (!q.failed.empty())
+      out.assumptions.push_back(q.name + ": the perturbed runs of " + Join(q.failed, ", ") +
+                                " fail on both sides (the design stops burrowing within the step)");
+  out.wall_time_s = Seconds(t0);
+  return out;
+}
+
+void AttachIntervals(SizingResult& r, const DesignUncertainty& u) {
+  r.has_uncertainty = true;
+  r.uncertainty = u;
+  auto get = [&](const char* name) { return u.Find(name); };
+  for (auto& c : r.constraints) {
+    double upper = std::numeric_limits<double>::quiet_NaN();
+    if (c.name == "max_force") {
+      const PredictionInterval *s = get("F_shaft_max"), *t = get("F_tip_max");
+      if (s && t) upper = std::max(s->upper, t->upper);
+    } else if (c.name == "max_cone_force") {
+      if (const auto* q = get("Q_T_max")) upper = q->upper;
+    } else if (c.name == "energy_budget") {
+      if (const auto* q = get("energy")) upper = q->upper;
+    } else if (c.name == "max_cycles") {
+      if (const auto* q = get("cycles")) upper = c.value + q->half_width;
+    } else if (c.name == "max_diameter" || c.name == "max_mass") {
+      upper = c.value;  // geometry: the calibrated parameters do not change it
+    }
+    if (std::isnan(upper)) continue;
+    c.upper = upper;
+    c.half_width = upper - c.value;
+    c.margin_upper = (c.limit - upper) / c.limit;
+    if (u.used_for_limits) {
+      c.margin = c.margin_upper;
+      c.binding = c.margin >= 0 && c.margin < 0.02;
+    }
+  }
+}
+
+SizingResult SizeProbeWithConfidence(const Scene& base, SizingSpec spec, const CalibrationCovariance* cov,
+                                     const ConfidenceSpec& cs) {
+  auto t0 = Clock::now();
+  if (cs.confidence == 0.0) {
+    SizingResult r = SizeProbe(base, spec);
+    if (cov && r.feasible) {
+      DesignUncertainty u = PropagateToDesign(*cov, r.scene, spec.target_depth, cs.report, cs.propagation);
+      u.rounds = 1;
+      AttachIntervals(r, u);
+      r.wall_time_s = Seconds(t0);
+    }
+    return r;
+  }
+  NormalQuantile(cs.confidence, "size --confidence");
+  if (!cov) throw InputError("size --confidence: needs the calibration's covariance (--calibration FILE)");
+  if (cs.max_rounds < 1) throw InputError("size: max_rounds = " + std::to_string(cs.max_rounds) + ": must be >= 1");
+  const SizingLimits& L = spec.limits;
+  SizingBox box = spec.box.ranges.empty() ? DefaultSizingBox(base, L) : spec.box;
+  spec.box = box;
+
+  // relative half-widths, never decreasing: the next round's allowances
+  LimitAllowances a;
+  auto raise = [&](const DesignUncertainty& u) {
+    auto rel = [&](const char* name) {
+      const PredictionInterval* q = u.Find(name);
+      return q && q->value > 0 ? 1.01 * q->half_width / q->value : 0.0;
+    };
+    a.shaft_force = std::max(a.shaft_force, rel("F_shaft_max"));
+    a.tip_force = std::max(a.tip_force, rel("F_tip_max"));
+    a.cone_force = std::max(a.cone_force, rel("Q_T_max"));
+    a.energy = std::max(a.energy, rel("energy"));
+    a.cycles = std::max(a.cycles, rel("cycles"));
+  };
+  std::vector<std::string> notes;
+  long runs = 0;
+  // the first allowances from the base probe when it reaches the depth
+  try {
+    DesignUncertainty pilot = PropagateToDesign(*cov, SizedScene(base, spec, BaseDesign(base, box)), spec.target_depth,
+                                                cs.confidence, cs.propagation);
+    runs += pilot.runs;
+    raise(pilot);
+    notes.push_back("first allowances from the base probe");
+  } catch (const InputError&) {
+    notes.push_back("the base probe does not reach the depth: the first round is the nominal search");
+  }
+  auto allowance_text = [&]() {
+    return "allowances: shaft " + Num(100 * a.shaft_force, 3) + " %, tip " + Num(100 * a.tip_force, 3) + " %, cone " +
+           Num(100 * a.cone_force, 3) + " %, energy " + Num(100 * a.energy, 3) + " %, cycles " +
+           Num(100 * a.cycles, 3) + " %";
+  };
+  SizingResult r;
+  long evaluations = 0, full_runs = 0;
+  int rounds = 0;
+  for (int round = 1; round <= cs.max_rounds; ++round) {
+    rounds = round;
+    spec.allowances = a;
+    std::string before = allowance_text();
+    r = SizeProbe(base, spec);
+    evaluations += r.evaluations;
+    full_runs += r.full_runs;
+    if (!r.feasible) {
+      notes.push_back("round " + std::to_string(round) + " (" + before + "): NO DESIGN");
+      r.message = "at confidence " + Num(cs.confidence) + " (" + before + "): " + r.message;
+      break;
+    }
+    DesignUncertainty u = PropagateToDesign(*cov, r.scene, spec.target_depth, cs.confidence, cs.propagation);
+    runs += u.runs;
+    u.used_for_limits = true;
+    AttachIntervals(r, u);
+    std::vector<std::string> over;
+    for (const auto& c : r.constraints)
+      if (!std::isnan(c.margin_upper) && c.margin_upper < 0)
+        over.push_back(c.name + " (upper bound " + Num(c.upper) + " " + c.unit + " over the limit " + Num(c.limit) + ")");
+    notes.push_back("round " + std::to_string(round) + " (" + before + "): " +
+                    (over.empty() ? "the upper bounds meet the limits" : Join(over, ", ")));
+    if (over.empty()) break;
+    if (round == cs.max_rounds) {
+      r.feasible = false;
+      r.message = "at confidence " + Num(cs.confidence) + " no design found after " + std::to_string(round) +
+                  " rounds keeps its upper bounds within the limits: " + Join(over, ", ");
+      break;
+    }
+    raise(u);
+  }
+  r.evaluations = evaluations;
+  r.full_runs = full_runs;
+  if (r.has_uncertainty) {
+    r.uncertainty.rounds = rounds;
+    r.uncertainty.round_notes = notes;
+    r.uncertainty.runs = runs;
+    if (r.feasible) r.limited_by += " Margins at the upper bounds of the " + Num(cs.confidence) + " intervals.";
+  }
+  r.wall_time_s = Seconds(t0);
+  return r;
+}
+
+}  // namespace burrow::calibration
