@@ -126,6 +126,9 @@ struct PredictionInterval {
   double upper = 0.0;  ///< [unit] value + half_width: exceeded with probability ~1 - P
   std::vector<double> sensitivity;  ///< [unit per scene-file unit] d value / d parameter, calibration order
   std::vector<std::string> failed;  ///< parameters whose perturbed runs failed on both sides
+  /// [-] largest relative change of the value over a quarter of the search ranges along a
+  /// direction the calibration does not determine (not in sd)
+  double undetermined = 0.0;
 };
 
 /// The calibrated parameters' uncertainty carried to the sized design (calibration/uncertainty.h).

@@ -50,6 +50,27 @@ const QuantityDef kQuantities[] = {
      [](const RunMeasures& m) { return m.cycles_to_depth; }},
 };
 
+// "1.6, 4.4, 34, 703"
+std::string NullSdText(const CalibrationCovariance& c) {
+  std::vector<std::string> parts;
+  for (double v : c.null_sd) parts.push_back(std::isfinite(v) ? Num(v, 2) : "inf");
+  return Join(parts, ", ");
+}
+
+// the parameters that make up most of the undetermined directions (largest components first)
+std::string NullKeysText(const CalibrationCovariance& c) {
+  std::vector<std::pair<double, size_t>> weight(c.keys.size());
+  for (size_t j = 0; j < c.keys.size(); ++j) {
+    weight[j] = {0.0, j};
+    for (const auto& v : c.null_directions) weight[j].first += v[j] * v[j];
+  }
+  std::sort(weight.rbegin(), weight.rend());
+  std::vector<std::string> keys;
+  for (size_t k = 0; k < weight.size() && k < c.null_directions.size() + 1 && weight[k].first > 0.1; ++k)
+    keys.push_back(c.keys[weight[k].second]);
+  return Join(keys, ", ");
+}
+
 }  // namespace
 
 double NormalQuantile(double P, const std::string& what) {
@@ -59,7 +80,7 @@ double NormalQuantile(double P, const std::string& what) {
 }
 
 LeastSquaresCovariance CovarianceFromJacobian(const std::vector<std::vector<double>>& J, const std::vector<double>& r,
-                                              const std::string& what) {
+                                              const std::string& what, double max_sd) {
   long m = static_cast<long>(r.size()), p = J.empty() ? 0 : static_cast<long>(J.front().size());
   BURROW_ASSERT(J.size() == r.size(), "one Jacobian row per residual");
   if (m <= p)
@@ -68,7 +89,12 @@ LeastSquaresCovariance CovarianceFromJacobian(const std::vector<std::vector<doub
   LeastSquaresCovariance out;
   for (double x : r) out.ssr += x * x;
   out.s2 = out.ssr / static_cast<double>(m - p);
-  NormalInverse ni = PseudoInverseOfNormalMatrix(J);
+  // the relative cutoff that keeps exactly the determined directions: s_k >= s / max_sd
+  NormalInverse all = PseudoInverseOfNormalMatrix(J);
+  double smax = all.singular_values.empty() ? 0.0 : all.singular_values.front();
+  double s = std::sqrt(out.s2);
+  double relative = smax > 0 ? std::max(1e-8, (s / max_sd) / smax * (1 - 1e-12)) : 1e-8;
+  NormalInverse ni = relative > 1e-8 ? PseudoInverseOfNormalMatrix(J, relative) : all;
   out.rank = ni.rank;
   out.singular_values = ni.singular_values;
   size_t n = static_cast<size_t>(p);
@@ -80,6 +106,8 @@ LeastSquaresCovariance CovarianceFromJacobian(const std::vector<std::vector<doub
       std::vector<double> v(n);
       for (size_t i = 0; i < n; ++i) v[i] = ni.V[i][k];
       out.null_directions.push_back(v);
+      out.null_sd.push_back(ni.singular_values[k] > 0 ? s / ni.singular_values[k]
+                                                      : std::numeric_limits<double>::infinity());
     }
   return out;
 }
@@ -128,6 +156,7 @@ CalibrationCovariance CovarianceAt(const CalibrationSpec& spec, const std::strin
   c.rank = ls.rank;
   c.singular_values = ls.singular_values;
   c.null_directions = ls.null_directions;
+  c.null_sd = ls.null_sd;
   c.cov_unit = ls.cov;
   size_t n = space.size();
   c.cov.assign(n, std::vector<double>(n, 0.0));
@@ -234,16 +263,18 @@ DesignUncertainty PropagateToDesign(const CalibrationCovariance& cov, const Scen
     pi.sd = infinite ? std::numeric_limits<double>::infinity() : std::sqrt(std::max(0.0, var));
     pi.half_width = out.z * pi.sd;
     pi.upper = pi.value + pi.half_width;
-    // the directions the targets do not see: how much the quantity depends on them
+    // the directions the targets do not determine: how much the quantity depends on them
+    double per_quarter = 0.0;
     for (const auto& v : cov.null_directions) {
       double d = 0.0;
       for (size_t j = 0; j < n; ++j) d += g[j] * v[j];
-      double per_tenth = std::abs(d) * 0.1 / std::max(std::abs(pi.value), 1e-300);
-      if (per_tenth > 0.01)
-        out.assumptions.push_back(std::string(q.name) + " changes by " + Num(100 * per_tenth, 2) +
-                                  " % per 0.1 of the search ranges along a direction the calibration's targets do not "
-                                  "see: that uncertainty is not in its interval");
+      per_quarter = std::max(per_quarter, std::abs(d) * kMaxDeterminedSd / std::max(std::abs(pi.value), 1e-300));
     }
+    pi.undetermined = per_quarter;
+    if (per_quarter > 0.01)
+      out.assumptions.push_back(std::string(q.name) + " changes by up to " + Num(100 * per_quarter, 2) + " % over " +
+                                Num(kMaxDeterminedSd) + " of the search ranges along a direction the targets do not "
+                                "determine: that uncertainty is not in its interval");
     out.quantities.push_back(pi);
   }
 
@@ -260,10 +291,16 @@ DesignUncertainty PropagateToDesign(const CalibrationCovariance& cov, const Scen
           Num(cov.s2) + " (m = " + std::to_string(cov.observations) + " residuals, p = " + std::to_string(cov.parameters) +
           "), residuals independent and normal; the interval holds the parameters' uncertainty, not a new model error",
       "pseudo-inverse: rank " + std::to_string(cov.rank) + " of " + std::to_string(cov.parameters) +
-          (cov.rank < cov.parameters ? "; directions the targets do not see get no variance" : ""),
+          (cov.rank < cov.parameters
+               ? ": " + std::to_string(cov.parameters - cov.rank) +
+                     " directions of the parameters are not determined by the targets (standard deviations " +
+                     NullSdText(cov) + " of the search ranges, above " + Num(kMaxDeterminedSd) +
+                     "; mostly " + NullKeysText(cov) + ") and get no variance: the intervals hold for them at their "
+                     "calibrated values"
+               : ""),
       "the calibration's conditions: fitted at N = " + Join(gravities, ", ") + " on " +
           std::to_string(cov.targets.size()) + " target quantities of the study's probe; this design at N = " + Num(N) +
-          (N < lo * (1 - 1e-9) || N > hi * (1 + 1e-9) ? " (outside them)" : "") +
+          (N < 0.95 * lo || N > 1.05 * hi ? " (outside them)" : "") +
           ", its own size and depth, is an extrapolation the interval does not cover",
       "one-sided normal bound: upper = value + z sd, z = Phi^-1(" + Num(confidence) + ") = " + Num(out.z) +
           "; value +/- z sd is a two-sided interval of coverage " + Num(2 * confidence - 1) +

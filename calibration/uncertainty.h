@@ -7,9 +7,11 @@
 // J is the Jacobian of the calibration's weighted residuals in the unit cube of its parameters,
 // taken at the fitted values (ResidualJacobian, the one calibrate.cpp uses for its sensitivity
 // report); m residuals, p parameters, SSR their sum of squares at the fitted values. The
-// pseudo-inverse (Eigen's SVD, singular values below 1e-8 of the largest dropped) gives no
-// variance to directions the targets do not see; the propagation reports how much the design's
-// outputs depend on those directions instead of inventing a variance for them.
+// pseudo-inverse (Eigen's SVD) keeps the singular directions the targets determine, those whose
+// standard deviation s / s_k is at most a quarter of the search range; the others (the shipped
+// calibration has four, with standard deviations of 1.6 to 700 search ranges) get no variance,
+// since a linearisation across more than the whole box means nothing. The propagation reports
+// how much the design's outputs depend on those directions instead of inventing a variance.
 //
 // Assumptions the intervals rest on (DesignUncertainty::assumptions says them in words):
 // linearisation of the outputs in the parameters; the calibration's residual spread standing for
@@ -47,23 +49,33 @@ struct CalibrationCovariance {
   std::vector<std::vector<double>> cov_unit;  ///< [-] s^2 (J^T J)^+ in the unit cube, p x p
   std::vector<std::vector<double>> cov;       ///< [unit_j unit_k] the same in scene-file units
   std::vector<double> std_error;              ///< [scene-file unit] sqrt of cov's diagonal
-  std::vector<std::vector<double>> null_directions;  ///< unit-cube directions J does not see (unit norm)
+  std::vector<std::vector<double>> null_directions;  ///< unit-cube directions the targets do not determine (unit norm)
+  std::vector<double> null_sd;                ///< [-] their standard deviations s / s_k in the unit cube
   double step = 1e-3;                         ///< [-] the Jacobian's step in the unit cube
   long evaluations = 0;                       ///< objective evaluations (each runs every gravity)
   double wall_time_s = 0.0;                   ///< [s]
 };
 
+/// A direction is determined when its standard deviation s / s_k is at most this fraction of the
+/// search range (the calibration report's rule for one parameter): beyond it, a linearisation
+/// over the direction's uncertainty would span the whole search box.
+inline constexpr double kMaxDeterminedSd = 0.25;
+
 /// The least-squares covariance of a residual vector r with Jacobian J (m x p):
-/// s^2 (J^T J)^+ with s^2 = SSR / (m - p). Throws InputError when m <= p.
+/// s^2 (J^T J)^+ with s^2 = SSR / (m - p), the pseudo-inverse over the singular directions that
+/// are determined: s_k > 1e-8 s_max and s / s_k <= max_sd (in J's column coordinates). The other
+/// directions get no variance and are returned as null_directions. Throws InputError when m <= p.
 struct LeastSquaresCovariance {
   double ssr = 0.0, s2 = 0.0;                  ///< [-]
-  long rank = 0;                               ///< singular values kept by the pseudo-inverse
+  long rank = 0;                               ///< singular directions kept by the pseudo-inverse
   std::vector<double> singular_values;         ///< of J, largest first
   std::vector<std::vector<double>> cov;        ///< p x p, in J's column coordinates
   std::vector<std::vector<double>> null_directions;  ///< right singular vectors dropped (unit norm)
+  std::vector<double> null_sd;                 ///< s / s_k along each dropped direction (inf for s_k = 0)
 };
 LeastSquaresCovariance CovarianceFromJacobian(const std::vector<std::vector<double>>& J, const std::vector<double>& r,
-                                              const std::string& what = "least squares");
+                                              const std::string& what = "least squares",
+                                              double max_sd = kMaxDeterminedSd);
 
 /// Covariance of `spec`'s parameters at the values `params_file` gives them: the scene is the
 /// calibration's scene with its own parameter files, then `params_file`. Throws InputError when

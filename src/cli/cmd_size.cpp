@@ -86,7 +86,7 @@ nlohmann::json UncertaintyJson(const calibration::DesignUncertainty& u, const ca
     for (size_t j = 0; j < q.sensitivity.size() && j < u.keys.size(); ++j) sens[u.keys[j]] = NumberOrNull(q.sensitivity[j]);
     qs.push_back({{"name", q.name}, {"unit", q.unit}, {"value", q.value}, {"sd", NumberOrNull(q.sd)},
                   {"half_width", NumberOrNull(q.half_width)}, {"upper", NumberOrNull(q.upper)}, {"sensitivity", sens},
-                  {"failed_parameters", q.failed}});
+                  {"failed_parameters", q.failed}, {"undetermined_change", q.undetermined}});
   }
   nlohmann::json params = nlohmann::json::array();
   for (size_t j = 0; j < cov.keys.size(); ++j)
@@ -172,10 +172,14 @@ void AddSizeCommand(CLI::App& app) {
       "shaft expansion limit that reach --depth with the least energy or the fewest cycles. Every limit\n"
       "(0 = none) is checked on the full ROM run to the depth: the largest force of every stage of every\n"
       "cycle, the run's energy and cycles. Search: NLopt GN_ISRES over the box, then LN_COBYLA, from two\n"
-      "seeds side by side (they must agree). Exit status 3: NO DESIGN (the reason is printed).\n"
+      "seeds side by side (they must agree). With the calibration known (the shipped parameters, or\n"
+      "--calibration), each limited quantity gets a linearised one-sided prediction interval from the\n"
+      "calibration's covariance; --confidence P checks the limits at its upper bound. Exit status 3: NO\n"
+      "DESIGN (the reason is printed).\n"
       "Examples:\n"
       "  burrow size --gravity moon --depth 1.0 --max-force 2000 --max-diameter 0.06 --objective cycles\n"
-      "  burrow size --gravity 3.71m/s2 --depth 3 --energy 500 --box shaft_diameter=0.02:0.1 --out out/mars");
+      "  burrow size --gravity 3.71m/s2 --depth 3 --energy 500 --box shaft_diameter=0.02:0.1 --out out/mars\n"
+      "  burrow size --gravity moon --depth 1.0 --max-force 2000 --confidence 0.95   # limits at the 95 % upper bounds");
   cmd->add_option("--scene", a->scene, "base scene (soil, closures; default scenes/paper.toml)");
   cmd->add_option("--params", a->params, "parameter files (default data/calibrated/wang2024.toml)");
   cmd->add_option("--gravity", a->gravity, "mission gravity (required): body (moon, mars, ...), N (1/6, 0.38) or g (3.71m/s2)");
@@ -304,10 +308,15 @@ void AddSizeCommand(CLI::App& app) {
       std::string unit = c.unit == "-" ? "" : c.unit;
       if (intervals && !std::isnan(c.upper)) {
         std::string value = Sig(c.value) + " +/- " + Sig(c.half_width) + (unit.empty() ? "" : " " + unit) + " (" + P + ")";
-        std::printf("  %-15s %-28s upper %-10s limit %-10s margin at the upper bound %+6.1f %%%s%s\n", c.name.c_str(),
-                    value.c_str(), Sig(c.upper).c_str(), (Sig(c.limit) + (unit.empty() ? "" : " " + unit)).c_str(),
-                    100 * c.margin_upper, u.used_for_limits ? "" : (", nominal " + Signed(100 * c.margin) + " %").c_str(),
-                    c.binding ? "  (binding)" : "");
+        std::string limit = Sig(c.limit) + (unit.empty() ? "" : " " + unit);
+        if (u.used_for_limits)
+          std::printf("  %-15s %-28s upper %-10s limit %-10s margin at the upper bound %+6.1f %%%s\n", c.name.c_str(),
+                      value.c_str(), Sig(c.upper).c_str(), limit.c_str(), 100 * c.margin_upper,
+                      c.binding ? "  (binding)" : "");
+        else
+          std::printf("  %-15s %-28s limit %-10s margin %+6.1f %%%s; at the upper bound %s: %+.1f %%\n", c.name.c_str(),
+                      value.c_str(), limit.c_str(), 100 * c.margin, c.binding ? " (binding)" : "", Sig(c.upper).c_str(),
+                      100 * c.margin_upper);
       } else {
         std::printf("  %-15s value %-11.5g limit %-11.5g %-3s margin %+6.1f %%%s\n", c.name.c_str(), c.value, c.limit,
                     unit.c_str(), 100 * c.margin, c.binding ? "  (binding)" : "");

@@ -125,6 +125,9 @@ TEST(Uncertainty, ShippedCovarianceIsSymmetricPositiveSemiDefinite) {
   EXPECT_EQ(c.keys.front(), "soil.phi");
   EXPECT_NEAR(c.values.front(), 32.14626562969467, 1e-12);
   EXPECT_EQ(static_cast<size_t>(c.rank) + c.null_directions.size(), 14u);
+  // the undetermined directions are those whose standard deviation exceeds a quarter of the box
+  for (double sd : c.null_sd) EXPECT_GT(sd, kMaxDeterminedSd);
+  for (size_t j = 0; j < c.keys.size(); ++j) EXPECT_LE(std::sqrt(c.cov_unit[j][j]), kMaxDeterminedSd) << c.keys[j];
 }
 
 TEST(Uncertainty, ParameterFileMustHoldTheCalibratedKeys) {
@@ -159,11 +162,23 @@ TEST(Uncertainty, IntervalsWidenWithTheConfidence) {
     const auto &a = lo.quantities[i], &b = hi.quantities[i];
     EXPECT_EQ(a.value, b.value) << a.name;
     EXPECT_EQ(a.sd, b.sd) << a.name;  // the same runs: the same sd
+    if (a.name == "cycles") continue;  // set by the geometric advance criterion: hardly any spread
     EXPECT_GT(a.sd, 0.0) << a.name;
     EXPECT_GT(b.half_width, a.half_width) << a.name;
     EXPECT_NEAR(b.half_width / a.half_width, NormalQuantile(0.95) / NormalQuantile(0.8), 1e-12) << a.name;
     EXPECT_DOUBLE_EQ(b.upper, b.value + b.half_width) << a.name;
     EXPECT_EQ(a.sensitivity.size(), 14u);
+  }
+  // the sd is a property of the design more than of the finite-difference step (the largest forces
+  // are piecewise smooth: at this design the shaft force's sd moves by ~20 % between the steps)
+  PropagationOptions fine, coarse;
+  fine.step = 0.005;
+  coarse.step = 0.02;
+  DesignUncertainty f = PropagateToDesign(Shipped(), design, spec.target_depth, 0.95, fine);
+  DesignUncertainty c = PropagateToDesign(Shipped(), design, spec.target_depth, 0.95, coarse);
+  for (size_t i = 0; i < f.quantities.size(); ++i) {
+    if (f.quantities[i].name == "cycles") continue;
+    EXPECT_NEAR(f.quantities[i].sd, c.quantities[i].sd, 0.3 * f.quantities[i].sd) << f.quantities[i].name;
   }
   EXPECT_GE(hi.assumptions.size(), 5u);
   EXPECT_THAT(hi.assumptions[0], HasSubstr("linearised"));
