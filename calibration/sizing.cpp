@@ -525,6 +525,21 @@ SizingResult SizeProbe(const Scene& base, const SizingSpec& spec) {
   SizingResult res;
   res.box = box;
   res.starts = starts;
+  {
+    std::vector<std::pair<double, std::vector<double>>> pool;
+    for (auto& p : problems)
+      for (const auto& [f, uu] : p.feasible_pool) pool.emplace_back(f, p.Values(uu.data()));
+    std::stable_sort(pool.begin(), pool.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [f, x] : pool) {
+      bool repeat = false;
+      for (const auto& y : res.candidates) {
+        double d = 0;
+        for (size_t i = 0; i < x.size(); ++i) d = std::max(d, std::abs(x[i] - y[i]) / std::max(std::abs(y[i]), 1e-300));
+        repeat = repeat || d < 1e-3;
+      }
+      if (!repeat) res.candidates.push_back(x);
+    }
+  }
   for (const auto& s : starts) res.evaluations += s.evaluations, res.full_runs += s.full_runs;
 
   // the result: the best feasible point of any start, else the candidate closest to the limits

@@ -129,6 +129,8 @@ struct PredictionInterval {
   /// [-] largest relative change of the value over a quarter of the search ranges along a
   /// direction the calibration does not determine (not in sd)
   double undetermined = 0.0;
+  /// parameters whose one-sided differences disagree with a change above 5 %: "key a -> b gives v (from v0)"
+  std::vector<std::string> regime_changes;
 };
 
 /// The calibrated parameters' uncertainty carried to the sized design (calibration/uncertainty.h).
@@ -176,6 +178,9 @@ struct SizingResult {
   std::string convergence;         ///< one sentence with both objective values
   long evaluations = 0, full_runs = 0;
   double wall_time_s = 0.0;
+  /// the search's feasible full-run designs (box order, scene units), best objective first,
+  /// without repeats: the candidates SizeProbeWithConfidence checks by their own intervals
+  std::vector<std::vector<double>> candidates;
   bool has_uncertainty = false;    ///< `uncertainty` holds the design's prediction intervals
   DesignUncertainty uncertainty;
 };

@@ -257,6 +257,21 @@ DesignUncertainty PropagateToDesign(const CalibrationCovariance& cov, const Scen
       }
       pi.sensitivity.push_back(g[j] / cov.dx_du[j]);
     }
+    // a regime change within the step: the one-sided differences disagree and one side moves the
+    // value by more than 5 % (the linearisation does not hold there; the sd is dominated by it)
+    for (size_t j = 0; j < n; ++j) {
+      size_t up = 1 + 2 * j, dn = 2 + 2 * j;
+      if (!ok[up] || !ok[dn] || du[2 * j] == 0.0 || du[2 * j + 1] == 0.0) continue;
+      double vu = q.smooth(m[up]), vd = q.smooth(m[dn]);
+      double gu = (vu - f0) / du[2 * j], gd = (vd - f0) / du[2 * j + 1];
+      double jump = std::max(std::abs(vu - f0), std::abs(vd - f0)) / std::max(std::abs(f0), 1e-300);
+      if (jump > 0.05 && std::abs(gu - gd) > 0.5 * std::max(std::abs(gu), std::abs(gd))) {
+        size_t far = std::abs(vu - f0) > std::abs(vd - f0) ? up : dn;
+        double x = *space.params()[j].def->real(scenes[far]) / space.params()[j].def->to_si;
+        pi.regime_changes.push_back(cov.keys[j] + " " + Num(cov.values[j]) + " -> " + Num(x) + " gives " +
+                                    Num(q.smooth(m[far])) + " (from " + Num(f0) + ")");
+      }
+    }
     double var = 0.0;
     for (size_t i = 0; i < n; ++i)
       for (size_t j = 0; j < n; ++j) var += g[i] * cov.cov_unit[i][j] * g[j];
@@ -307,6 +322,10 @@ DesignUncertainty PropagateToDesign(const CalibrationCovariance& cov, const Scen
           "; the energy's and the cycles' sensitivities are those of their forms prorated to the depth"};
   out.assumptions.insert(out.assumptions.begin(), a.begin(), a.end());
   for (const auto& q : out.quantities)
+    if (!q.regime_changes.empty())
+      out.assumptions.push_back(q.name + " is not linear within the step: " + Join(q.regime_changes, "; ") +
+                                " (a regime change next to the design; its sd is dominated by it)");
+  for (const auto& q : out.quantities)
     if (!q.failed.empty())
       out.assumptions.push_back(q.name + ": the perturbed runs of " + Join(q.failed, ", ") +
                                 " fail on both sides (the design stops burrowing within the step)");
@@ -343,6 +362,33 @@ void AttachIntervals(SizingResult& r, const DesignUncertainty& u) {
   }
 }
 
+namespace {
+
+// the upper bounds of `u` against the limits: "" when all hold, else which do not
+std::string UpperBoundsOver(const DesignUncertainty& u, const RunMeasures& m, const SizingSpec& spec) {
+  const SizingLimits& L = spec.limits;
+  std::vector<std::string> over;
+  auto check = [&](const char* name, double upper, double limit, const char* unit) {
+    if (limit > 0 && !(upper <= limit))
+      over.push_back(std::string(name) + " (upper bound " + Num(upper) + " " + unit + " over the limit " + Num(limit) + ")");
+  };
+  const PredictionInterval *shaft = u.Find("F_shaft_max"), *tip = u.Find("F_tip_max"), *cone = u.Find("Q_T_max"),
+                           *energy = u.Find("energy"), *cycles = u.Find("cycles");
+  check("max_force", std::max(shaft->upper, tip->upper), L.max_force, "N");
+  check("max_cone_force", cone->upper, L.max_cone_force, "N");
+  check("energy_budget", energy->upper, L.energy_budget, "J");
+  check("max_cycles", m.cycles + cycles->half_width, spec.max_cycles, "cycles");
+  return Join(over, ", ");
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
 SizingResult SizeProbeWithConfidence(const Scene& base, SizingSpec spec, const CalibrationCovariance* cov,
                                      const ConfidenceSpec& cs) {
   auto t0 = Clock::now();
@@ -359,84 +405,104 @@ SizingResult SizeProbeWithConfidence(const Scene& base, SizingSpec spec, const C
   NormalQuantile(cs.confidence, "size --confidence");
   if (!cov) throw InputError("size --confidence: needs the calibration's covariance (--calibration FILE)");
   if (cs.max_rounds < 1) throw InputError("size: max_rounds = " + std::to_string(cs.max_rounds) + ": must be >= 1");
-  const SizingLimits& L = spec.limits;
-  SizingBox box = spec.box.ranges.empty() ? DefaultSizingBox(base, L) : spec.box;
-  spec.box = box;
+  if (cs.candidates < 1) throw InputError("size: candidates = " + std::to_string(cs.candidates) + ": must be >= 1");
+  spec.box = spec.box.ranges.empty() ? DefaultSizingBox(base, spec.limits) : spec.box;
 
-  // relative half-widths, never decreasing: the next round's allowances
+  // each round: a search with the allowances, then its feasible candidates, best first, each
+  // judged by its own intervals; the first whose upper bounds meet the limits is the design
   LimitAllowances a;
-  auto raise = [&](const DesignUncertainty& u) {
-    auto rel = [&](const char* name) {
-      const PredictionInterval* q = u.Find(name);
-      return q && q->value > 0 ? 1.01 * q->half_width / q->value : 0.0;
-    };
-    a.shaft_force = std::max(a.shaft_force, rel("F_shaft_max"));
-    a.tip_force = std::max(a.tip_force, rel("F_tip_max"));
-    a.cone_force = std::max(a.cone_force, rel("Q_T_max"));
-    a.energy = std::max(a.energy, rel("energy"));
-    a.cycles = std::max(a.cycles, rel("cycles"));
-  };
   std::vector<std::string> notes;
-  long runs = 0;
-  // the first allowances from the base probe when it reaches the depth
-  try {
-    DesignUncertainty pilot = PropagateToDesign(*cov, SizedScene(base, spec, BaseDesign(base, box)), spec.target_depth,
-                                                cs.confidence, cs.propagation);
-    runs += pilot.runs;
-    raise(pilot);
-    notes.push_back("first allowances from the base probe");
-  } catch (const InputError&) {
-    notes.push_back("the base probe does not reach the depth: the first round is the nominal search");
-  }
-  auto allowance_text = [&]() {
-    return "allowances: shaft " + Num(100 * a.shaft_force, 3) + " %, tip " + Num(100 * a.tip_force, 3) + " %, cone " +
-           Num(100 * a.cone_force, 3) + " %, energy " + Num(100 * a.energy, 3) + " %, cycles " +
-           Num(100 * a.cycles, 3) + " %";
-  };
-  SizingResult r;
-  long evaluations = 0, full_runs = 0;
-  int rounds = 0;
+  long runs = 0, evaluations = 0, full_runs = 0;
+  SizingResult search;
+  std::string last_over;
   for (int round = 1; round <= cs.max_rounds; ++round) {
-    rounds = round;
     spec.allowances = a;
-    std::string before = allowance_text();
-    r = SizeProbe(base, spec);
-    evaluations += r.evaluations;
-    full_runs += r.full_runs;
-    if (!r.feasible) {
-      notes.push_back("round " + std::to_string(round) + " (" + before + "): NO DESIGN");
-      r.message = "at confidence " + Num(cs.confidence) + " (" + before + "): " + r.message;
+    std::string allowances = "allowances: shaft " + Num(100 * a.shaft_force, 3) + " %, tip " + Num(100 * a.tip_force, 3) +
+                             " %, cone " + Num(100 * a.cone_force, 3) + " %, energy " + Num(100 * a.energy, 3) +
+                             " %, cycles " + Num(100 * a.cycles, 3) + " %";
+    search = SizeProbe(base, spec);
+    evaluations += search.evaluations;
+    full_runs += search.full_runs;
+    if (!search.feasible) {
+      notes.push_back("round " + std::to_string(round) + " (" + allowances + "): NO DESIGN");
+      search.message = "at confidence " + Num(cs.confidence) + " (" + allowances + "): " + search.message;
       break;
     }
-    DesignUncertainty u = PropagateToDesign(*cov, r.scene, spec.target_depth, cs.confidence, cs.propagation);
-    runs += u.runs;
-    u.used_for_limits = true;
-    AttachIntervals(r, u);
-    std::vector<std::string> over;
-    for (const auto& c : r.constraints)
-      if (!std::isnan(c.margin_upper) && c.margin_upper < 0)
-        over.push_back(c.name + " (upper bound " + Num(c.upper) + " " + c.unit + " over the limit " + Num(c.limit) + ")");
-    notes.push_back("round " + std::to_string(round) + " (" + before + "): " +
-                    (over.empty() ? "the upper bounds meet the limits" : Join(over, ", ")));
-    if (over.empty()) break;
+    std::vector<double> rel_shaft, rel_tip, rel_cone, rel_energy, rel_cycles;
+    auto rel = [](const DesignUncertainty& u, const char* name) {
+      const PredictionInterval* q = u.Find(name);
+      return q->value > 0 && std::isfinite(q->half_width) ? q->half_width / q->value : 0.0;
+    };
+    size_t checked = 0;
+    for (const auto& x : search.candidates) {
+      if (checked == static_cast<size_t>(cs.candidates)) break;
+      Scene s = SizedScene(base, spec, x);
+      DesignUncertainty u;
+      try {
+        u = PropagateToDesign(*cov, s, spec.target_depth, cs.confidence, cs.propagation);
+      } catch (const InputError&) {
+        continue;  // the candidate does not run with the calibrated values (never happens for a full-run point)
+      }
+      ++checked;
+      runs += u.runs;
+      RunMeasures m = MeasureRun(s, rom::RunCycles(s), spec.target_depth);
+      std::string over = UpperBoundsOver(u, m, spec);
+      rel_shaft.push_back(rel(u, "F_shaft_max"));
+      rel_tip.push_back(rel(u, "F_tip_max"));
+      rel_cone.push_back(rel(u, "Q_T_max"));
+      rel_energy.push_back(rel(u, "energy"));
+      rel_cycles.push_back(rel(u, "cycles"));
+      if (!over.empty()) {
+        last_over = over;
+        continue;
+      }
+      // the design: SizeProbe's verification and report for this point (the box fixed at it)
+      SizingSpec fixed = spec;
+      fixed.allowances = LimitAllowances{};
+      fixed.seeds = {1};
+      for (size_t i = 0; i < fixed.box.ranges.size(); ++i) fixed.box.ranges[i].lower = fixed.box.ranges[i].upper = x[i];
+      SizingResult r = SizeProbe(base, fixed);
+      r.box = search.box;
+      r.starts = search.starts;
+      r.converged = search.converged;
+      r.convergence = search.convergence;
+      r.candidates = search.candidates;
+      r.evaluations = evaluations;
+      r.full_runs = full_runs + r.full_runs;
+      u.used_for_limits = true;
+      AttachIntervals(r, u);
+      notes.push_back("round " + std::to_string(round) + " (" + allowances + "): candidate " + std::to_string(checked) +
+                      " of the search's " + std::to_string(search.candidates.size()) +
+                      " feasible designs (best objective first) is the first whose upper bounds meet the limits");
+      r.uncertainty.rounds = round;
+      r.uncertainty.round_notes = notes;
+      r.uncertainty.runs = runs;
+      r.limited_by += " At confidence " + Num(cs.confidence) + ": the search's best design whose upper bounds meet the " +
+                      "limits (candidate " + std::to_string(checked) + ", round " + std::to_string(round) +
+                      "); margins at the upper bounds.";
+      r.wall_time_s = Seconds(t0);
+      return r;
+    }
+    notes.push_back("round " + std::to_string(round) + " (" + allowances + "): none of " + std::to_string(checked) +
+                    " candidates keeps its upper bounds within the limits (last: " + last_over + ")");
+    // the next allowances: the median relative half-widths of the candidates checked (a design next
+    // to a regime change has a huge sd that says nothing about the others)
+    a.shaft_force = std::max(a.shaft_force, 1.02 * Median(rel_shaft));
+    a.tip_force = std::max(a.tip_force, 1.02 * Median(rel_tip));
+    a.cone_force = std::max(a.cone_force, 1.02 * Median(rel_cone));
+    a.energy = std::max(a.energy, 1.02 * Median(rel_energy));
+    a.cycles = std::max(a.cycles, 1.02 * Median(rel_cycles));
     if (round == cs.max_rounds) {
-      r.feasible = false;
-      r.message = "at confidence " + Num(cs.confidence) + " no design found after " + std::to_string(round) +
-                  " rounds keeps its upper bounds within the limits: " + Join(over, ", ");
-      break;
+      search.feasible = false;
+      search.message = "at confidence " + Num(cs.confidence) + " no design of " + std::to_string(round) +
+                       " search rounds keeps its upper bounds within the limits: " + last_over;
     }
-    raise(u);
   }
-  r.evaluations = evaluations;
-  r.full_runs = full_runs;
-  if (r.has_uncertainty) {
-    r.uncertainty.rounds = rounds;
-    r.uncertainty.round_notes = notes;
-    r.uncertainty.runs = runs;
-    if (r.feasible) r.limited_by += " Margins at the upper bounds of the " + Num(cs.confidence) + " intervals.";
-  }
-  r.wall_time_s = Seconds(t0);
-  return r;
+  search.feasible = false;
+  search.evaluations = evaluations;
+  search.full_runs = full_runs;
+  search.wall_time_s = Seconds(t0);
+  return search;
 }
 
 }  // namespace burrow::calibration

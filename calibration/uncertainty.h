@@ -109,16 +109,22 @@ void AttachIntervals(SizingResult& result, const DesignUncertainty& u);
 struct ConfidenceSpec {
   double confidence = 0.0;  ///< [-] P for the limits (0: the nominal run decides, intervals only reported)
   double report = 0.95;     ///< [-] P of the reported intervals when `confidence` is 0
-  int max_rounds = 4;       ///< searches at most, each with the allowances of the last design
+  int max_rounds = 3;       ///< searches at most
+  int candidates = 30;      ///< feasible designs of a round judged by their own intervals, best first
   PropagationOptions propagation;
 };
 
 /// SizeProbe with the calibration's uncertainty. With a confidence P, the limits are checked at
-/// the upper bounds of the P intervals: a search with each quantity's relative half-width as its
-/// allowance (first from the base probe, then from each round's design, never decreasing), until
-/// the design's own upper bounds meet the limits (or max_rounds; then NO DESIGN says which bound
-/// does not). Without one, SizeProbe decides and the intervals at `report` are attached when
-/// `cov` is given. Throws InputError for a bad P or a confidence without a covariance.
+/// the upper bounds of the P intervals. Each round is a search (the first nominal, the next ones
+/// with each quantity's median relative half-width over the candidates checked as its allowance),
+/// then the search's feasible full-run designs, best objective first, are judged by their own
+/// intervals (at most `candidates`). The first whose upper bounds all meet the limits is the
+/// design, reported by SizeProbe with the box fixed at it. After max_rounds NO DESIGN names the
+/// bounds that do not hold. A per-design check is needed because allowances read off one design do
+/// not carry over: next to a regime change (a parameter step that turns 18 cycles into 900) a
+/// design's sd is dominated by it. Without a confidence, SizeProbe decides and the intervals at
+/// `report` are attached when `cov` is given. Throws InputError for a bad P or a confidence
+/// without a covariance.
 SizingResult SizeProbeWithConfidence(const Scene& base, SizingSpec spec, const CalibrationCovariance* cov,
                                      const ConfidenceSpec& confidence);
 
