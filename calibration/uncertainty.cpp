@@ -477,9 +477,23 @@ SizingResult SizeProbeWithConfidence(const Scene& base, SizingSpec spec, const C
       r.uncertainty.rounds = round;
       r.uncertainty.round_notes = notes;
       r.uncertainty.runs = runs;
-      r.limited_by += " At confidence " + Num(cs.confidence) + ": the search's best design whose upper bounds meet the " +
-                      "limits (candidate " + std::to_string(checked) + ", round " + std::to_string(round) +
-                      "); margins at the upper bounds.";
+      double nominal_best = HUGE_VAL;
+      for (const auto& st : search.starts)
+        if (st.feasible) nominal_best = std::min(nominal_best, st.objective);
+      // what limits it, at the upper bounds (the fixed box's own sentence would speak of the box)
+      std::vector<std::string> binds;
+      for (const auto& c : r.constraints)
+        if (c.binding)
+          binds.push_back(c.name + " (" + Num(c.value) + " + " + Num(c.half_width) + " = " + Num(c.upper) + " " + c.unit +
+                          " of " + Num(c.limit) + " " + c.unit + ", margin " + Num(100 * c.margin_upper, 2) + " %)");
+      r.limited_by = (binds.empty() ? std::string("No limit binds at the upper bounds")
+                                    : "Limited at the upper bounds of the " + Num(cs.confidence) + " intervals by " +
+                                          Join(binds, "; ")) +
+                     ": the search's best design whose upper bounds meet the limits (candidate " +
+                     std::to_string(checked) + " of round " + std::to_string(round) + ", objective " +
+                     Num(spec.objective == "cycles" ? r.measures.cycles_to_depth : r.measures.energy_to_depth) +
+                     (spec.objective == "cycles" ? " cycles" : " J") + "; the search's best nominally " + Num(nominal_best) +
+                     ").";
       r.wall_time_s = Seconds(t0);
       return r;
     }
