@@ -29,11 +29,6 @@ std::string Sig(double v) {
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
 }
-std::string Signed(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%+.1f", v);
-  return b;
-}
 std::string Percent(double P) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g %%", 100 * P);
