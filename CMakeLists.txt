@@ -38,6 +38,7 @@ install(TARGETS burrow RUNTIME DESTINATION bin)
 install(DIRECTORY scenes/ DESTINATION share/burrow/scenes FILES_MATCHING PATTERN "*.toml")
 install(FILES data/wang2024.json data/README.md DESTINATION share/burrow/data)
 install(DIRECTORY data/calibrated/ DESTINATION share/burrow/data/calibrated)
+install(FILES calibration/paper.toml calibration/paper_holdout.toml DESTINATION share/burrow/calibration)
 
 if(BURROW_BUILD_TESTS)
   enable_testing()

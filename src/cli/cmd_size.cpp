@@ -155,7 +155,7 @@ nlohmann::json SizingJson(const calibration::SizingResult& r, const calibration:
 
 void AddSizeCommand(CLI::App& app) {
   struct Args {
-    std::string scene = "scenes/paper.toml", gravity, json, out, confidence, calibration;
+    std::string scene, gravity, json, out, confidence, calibration;
     std::vector<std::string> params, box;
     calibration::SizingSpec spec;
     int starts = 2;
@@ -175,7 +175,7 @@ void AddSizeCommand(CLI::App& app) {
       "  burrow size --gravity moon --depth 1.0 --max-force 2000 --max-diameter 0.06 --objective cycles\n"
       "  burrow size --gravity 3.71m/s2 --depth 3 --energy 500 --box shaft_diameter=0.02:0.1 --out out/mars\n"
       "  burrow size --gravity moon --depth 1.0 --max-force 2000 --confidence 0.95   # limits at the 95 % upper bounds");
-  cmd->add_option("--scene", a->scene, "base scene (soil, closures; default scenes/paper.toml)");
+  cmd->add_option("--scene", a->scene, "base scene (soil, closures; default the shipped scenes/paper.toml)");
   cmd->add_option("--params", a->params, "parameter files (default data/calibrated/wang2024.toml)");
   cmd->add_option("--gravity", a->gravity, "mission gravity (required): body (moon, mars, ...), N (1/6, 0.38) or g (3.71m/s2)");
   cmd->add_option("--depth", a->spec.target_depth, "[m] cone-point depth to reach")->required();
@@ -218,7 +218,9 @@ void AddSizeCommand(CLI::App& app) {
     a->spec.seeds.clear();
     for (int i = 1; i <= a->starts; ++i) a->spec.seeds.push_back(static_cast<unsigned>(i));
     std::vector<std::string> params = a->params;
-    if (params.empty() && std::filesystem::exists("data/calibrated/wang2024.toml")) params = {"data/calibrated/wang2024.toml"};
+    // the defaults are the shipped files, found from any working directory (common/data_dir.h)
+    if (a->scene.empty()) a->scene = ShippedSceneFile();
+    if (params.empty() && !ShippedParamsFile().empty()) params = {ShippedParamsFile()};
     LoadedScene l = LoadSceneWithParams(a->scene, params, {gravity_set});
     a->spec.box = calibration::DefaultSizingBox(l.scene, a->spec.limits);
     for (const auto& b : a->box) calibration::ApplyBoxOverride(a->spec.box, b, a->spec.limits);
