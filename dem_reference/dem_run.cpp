@@ -19,15 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ---- statuses -------------------------------------------------------------------------------------
-constexpr RunStatus kOk = RunStatus::Ok;
-constexpr RunStatus kNotSettled = RunStatus::NotSettled;
-constexpr RunStatus kPorosityOffTarget = RunStatus::PorosityOffTarget;
-constexpr RunStatus kInterrupted = RunStatus::Interrupted;
-constexpr RunStatus kDemFailure = RunStatus::DemFailure;
-
 // the bed is good enough for the probe's stages to go on
-bool BedUsable(RunStatus status) { return status == kOk || status == kPorosityOffTarget; }
+bool BedUsable(RunStatus status) { return status == RunStatus::Ok || status == RunStatus::PorosityOffTarget; }
 // the peak test's own words (ShaftPeakTest::status)
 bool PeakOk(const std::string& s) { return s == "ok"; }
 bool PeakOverlapLimited(const std::string& s) { return s == "overlap_limit"; }
@@ -48,7 +41,7 @@ struct Context {
   const BedSetup& setup;
   const DemRunnerOptions& opt;
   DemRunResult& res;
-  RunStatus status = kOk;
+  RunStatus status = RunStatus::Ok;
   std::optional<RunStatus> cycle_status;  // the cycle's own status when it ran to a criterion-based end
   bool stopped = false;
   // the installed probe (after the ip stage): where it is, its model and the IP's forces
@@ -133,11 +126,11 @@ bool BedStage(Context& c) {
     res.bed_status = run.status;
     res.bed_message = run.message;
     if (run.status == BedStatus::kInterrupted) {
-      c.status = kInterrupted;
+      c.status = RunStatus::Interrupted;
       res.wall_time_s += Since(t0);
       res.json["message"] = "interrupted (SIGINT/SIGTERM) while settling the bed: " + run.message +
                                (ckpt.empty() ? std::string() : "; checkpoint " + ckpt);
-      res.json["bed"] = {{"status", RunStatusName(kInterrupted)},       {"source", res.bed_source},
+      res.json["bed"] = {{"status", RunStatusName(RunStatus::Interrupted)},       {"source", res.bed_source},
                             {"key", KeyHex(su.key)},        {"cache_file", o.cache_file},
                             {"checkpoint", ckpt},           {"particles", bed.state.size()},
                             {"settle", SettleJson(su, bed)}};
@@ -146,7 +139,7 @@ bool BedStage(Context& c) {
     if (run.status == BedStatus::kFailed)
       throw NumericalError("dem bed: " + run.message + "; state at the failure in " + ckpt);
     if (run.status == BedStatus::kNotSettled) {
-      c.status = kNotSettled;
+      c.status = RunStatus::NotSettled;
       c.Note(DemStage::kBed, "dem: warning: " + run.message + "; reporting the unsettled bed (checkpoint " + ckpt + ")");
     } else {
       if (!o.cache_file.empty()) {
@@ -167,8 +160,8 @@ bool BedStage(Context& c) {
   res.bed_measured = true;
   res.wall_time_s += Since(t0);
   const BedMeasurement& m = res.bed_measurement;
-  if (c.status == kOk && std::abs(m.porosity - su.target_porosity) > su.porosity_tolerance)
-    c.status = kPorosityOffTarget;
+  if (c.status == RunStatus::Ok && std::abs(m.porosity - su.target_porosity) > su.porosity_tolerance)
+    c.status = RunStatus::PorosityOffTarget;
 
   DemModel m2 = PhaseModel(su, 2);
   nlohmann::json zones = nlohmann::json::array();
@@ -285,7 +278,7 @@ bool WishedInPlaceStage(Context& c, double z_end) {
                {"wall_time_s", Since(t0)}, {"depth", sc.ip.depth}, {"source", "settled"}};
     if (w.status != "ok") {
       res.json["install"] = install;
-      c.status = kDemFailure;
+      c.status = RunStatus::DemFailure;
       res.json["message"] = "wished-in-place settling stopped: " + w.status;
       return false;
     }
@@ -307,7 +300,7 @@ bool WishedInPlaceStage(Context& c, double z_end) {
   res.json["install"] = install;
   // the settling cannot be stopped half-way; a stop asked meanwhile ends the run here
   if (c.Stop()) {
-    c.status = kInterrupted;
+    c.status = RunStatus::Interrupted;
     res.json["message"] = "interrupted (SIGINT/SIGTERM) after the probe was wished in place";
     return false;
   }
@@ -362,11 +355,11 @@ bool IpStage(Context& c) {
   c.probe_steps += steps;
   const bool reached = probe.pose().z_cone_point <= z_end + 1e-12;
   if (c.stopped && !reached) {
-    c.status = kInterrupted;
+    c.status = RunStatus::Interrupted;
     res.json["message"] = "interrupted (SIGINT/SIGTERM) in the initial penetration at depth " +
                              FormatNumber("%.4f", surface - probe.pose().z_cone_point) + " m";
   } else if (!reached) {
-    c.status = kDemFailure;
+    c.status = RunStatus::DemFailure;
     res.json["message"] = "initial penetration stopped: " + r.BriefReport();
   }
   // Q_T and Q_S against the cone point's depth
@@ -429,7 +422,7 @@ bool CycleStage(Context& c) {
                               {"velocity", sc.cycle.peak_velocity}, {"ER_end", sc.dem.peak_expansion},
                               {"steps", peak.steps}, {"status", peak.status}, {"ER_reached", peak.ER_end}};
   if (!PeakOk(peak.status) && !PeakOverlapLimited(peak.status)) {
-    c.status = kDemFailure;
+    c.status = RunStatus::DemFailure;
     res.json["message"] = "constant-velocity shaft expansion stopped: " + peak.status;
     return false;
   }
@@ -482,7 +475,7 @@ bool CycleStage(Context& c) {
   out.status = m.status();
   out.message = m.message();
   if (!m.finished()) {
-    out.status = c.stopped ? kInterrupted : kDemFailure;
+    out.status = c.stopped ? RunStatus::Interrupted : RunStatus::DemFailure;
     out.message = c.stopped ? "interrupted (SIGINT/SIGTERM) in " + std::string(StageName(m.stage()))
                             : "the DEM stopped in " + std::string(StageName(m.stage())) + ": " + r.BriefReport() +
                                   "; largest overlaps / radius: " + OverlapReport(st, m.probe().parts());
@@ -493,7 +486,7 @@ bool CycleStage(Context& c) {
   out.F_Tcyl_r_target = m.F_Tcyl_r_target();
   out.stages = m.stages();
   const bool through_tac = !m.stages().empty() && m.stages().back().stage == Stage::TAC;
-  out.cycles_completed = m.finished() && m.status() == kOk && through_tac ? 1 : 0;
+  out.cycles_completed = m.finished() && m.status() == RunStatus::Ok && through_tac ? 1 : 0;
   out.advance_per_cycle = out.cycles_completed ? m.shaft_advance() : 0.0;
   out.depth_reached = surface - m.probe().pose().z_cone_point;
   out.work = m.works();
@@ -515,10 +508,10 @@ bool CycleStage(Context& c) {
   }
   s["cycle_solver"] = {{"wall_time_s", wall}, {"steps", steps}, {"time_step", model.dt},
                        {"simulated_time", st.time - t_cycle0}};
-  if (out.status == kDemFailure) c.status = kDemFailure;
-  else if (out.status == kInterrupted) c.status = kInterrupted;
+  if (out.status == RunStatus::DemFailure) c.status = RunStatus::DemFailure;
+  else if (out.status == RunStatus::Interrupted) c.status = RunStatus::Interrupted;
   else if (BedUsable(c.status)) c.cycle_status = out.status;
-  return out.status == kOk;
+  return out.status == RunStatus::Ok;
 }
 
 }  // namespace
@@ -539,8 +532,8 @@ DemStage ParseDemStage(const std::string& name) {
   throw InputError("dem stage \"" + name + "\": must be bed, ip, se or cycle");
 }
 
-bool IsInterrupted(RunStatus status) { return status == kInterrupted; }
-bool IsDemFailure(RunStatus status) { return status == kDemFailure; }
+bool IsInterrupted(RunStatus status) { return status == RunStatus::Interrupted; }
+bool IsDemFailure(RunStatus status) { return status == RunStatus::DemFailure; }
 
 void CheckDemStages(const Scene& scene, const BedSetup& setup, DemStage last_stage) {
   if (last_stage != DemStage::kBed && scene.ip.depth > 0.9 * setup.bed_height)
@@ -553,7 +546,7 @@ DemRunResult RunDemStages(const Scene& scene, const BedSetup& setup, const DemRu
   res.threads = options.threads;
   res.json = {{"engine", "dem"},
                  {"gravity", {{"g", scene.gravity.g}, {"N", scene.gravity.N}}},
-                 {"status", RunStatusName(kOk)},
+                 {"status", RunStatusName(RunStatus::Ok)},
                  {"stages", nlohmann::json::array()}};
   Context c{scene, setup, options, res};
   // the stages in order; the se stage is the cycle's machine stopped after SE
@@ -568,7 +561,7 @@ DemRunResult RunDemStages(const Scene& scene, const BedSetup& setup, const DemRu
     if (int(options.last_stage) < int(st.last)) break;
     // a stop asked between stages ends the run before the next one
     if (!res.stages_run.empty() && c.Stop()) {
-      c.status = kInterrupted;
+      c.status = RunStatus::Interrupted;
       res.json["message"] = std::string("interrupted (SIGINT/SIGTERM) before the ") + st.name + " stage";
       break;
     }
@@ -577,7 +570,7 @@ DemRunResult RunDemStages(const Scene& scene, const BedSetup& setup, const DemRu
     if (!go_on) break;
   }
   // a cycle that ran to a criterion-based end reports its own status ("ok", "anchor_slip", ...)
-  res.status = !c.cycle_status || c.status != kOk ? c.status : *c.cycle_status;
+  res.status = !c.cycle_status || c.status != RunStatus::Ok ? c.status : *c.cycle_status;
   res.json["status"] = RunStatusName(res.status);
   if (!res.cycle_ran) {
     res.summary.engine = "dem";

@@ -63,15 +63,6 @@ bool SameFile(const std::string& a, const std::string& b) {
   return !a.empty() && !b.empty() && std::filesystem::equivalent(a, b, ec) && !ec;
 }
 
-// the calibration behind the shipped parameter set, or "" when it is not next to the data
-std::string ShippedCalibrationFile() {
-  for (const std::string& p : {FindData().root + "/calibration/paper.toml", std::string("calibration/paper.toml")}) {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(p, ec)) return p;
-  }
-  return "";
-}
-
 nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json UncertaintyJson(const calibration::DesignUncertainty& u, const calibration::CalibrationCovariance& cov) {
@@ -226,8 +217,7 @@ void AddSizeCommand(CLI::App& app) {
     for (const auto& b : a->box) calibration::ApplyBoxOverride(a->spec.box, b, a->spec.limits);
     // the calibration behind the parameters: given, or the shipped one for the shipped set
     std::string calibration_file = a->calibration;
-    bool shipped = params.size() == 1 && (SameFile(params[0], ShippedParamsFile()) ||
-                                          SameFile(params[0], "data/calibrated/wang2024.toml"));
+    bool shipped = params.size() == 1 && SameFile(params[0], ShippedParamsFile());
     if (calibration_file.empty() && shipped) calibration_file = ShippedCalibrationFile();
     if (!a->calibration.empty() && params.size() != 1)
       throw InputError("size --calibration " + a->calibration + ": give its fitted values as one --params file (got " +

@@ -23,10 +23,6 @@ bool IncrementSettling::Sample(double v, double settle_velocity) {
 
 double AdvanceLimit(const CycleSpec& cycle, double cone_diameter) { return cycle.advance_max * cone_diameter; }
 
-double ShaftPushMargin(double probe_friction, double F_S_r, double Q_T) { return probe_friction * F_S_r - Q_T; }
-
-double TipHoldMargin(double soil_friction, double F_Tcyl_r, double Q_S) { return soil_friction * F_Tcyl_r - Q_S; }
-
 bool NoAdvance(double tip_advance, double cone_diameter) { return tip_advance < 1e-3 * cone_diameter; }
 
 bool AtExpansionLimit(double ER, double ER_max) { return ER >= ER_max * (1.0 - 1e-9); }
@@ -51,29 +47,6 @@ StageRecord MakeStageRecord(Stage stage, int cycle, StageEnd end, const StageSna
   r.v_T_r_mean = dt > 0 ? std::abs(now.u_T - start.u_T) / dt : 0.0;
   r.work = now.work_total - start.work_total;
   return r;
-}
-
-Works WorkRates(Stage s, const MotionPowers& p) {
-  Works w;
-  switch (s) {
-    case Stage::SE: w.W_SE = p.shaft_radial; break;
-    case Stage::TPO:
-      w.W_SE = p.shaft_radial;
-      w.W_TP = p.push;
-      w.W_TO = p.lateral;
-      break;
-    case Stage::TAE: w.W_TAE = p.tip_radial; break;
-    case Stage::SC:
-      w.W_SC = p.shaft_radial;
-      w.W_TAE = p.tip_radial;
-      break;
-    case Stage::SR:
-      w.W_SR = p.retraction;
-      w.W_TAE = p.tip_radial;
-      break;
-    case Stage::TAC: w.W_TAC = p.tip_radial; break;
-  }
-  return w;
 }
 
 void AddWorks(Works& w, const Works& rate, double dt) {

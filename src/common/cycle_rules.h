@@ -59,11 +59,11 @@ struct IncrementSettling {
 double AdvanceLimit(const CycleSpec& cycle, double cone_diameter);
 
 /// [N] C3's margin: the shaft anchor's capacity to push the tip, mu_p F_S,r - Q_T (C3 when < 0).
-double ShaftPushMargin(double probe_friction, double F_S_r, double Q_T);
+inline double ShaftPushMargin(double probe_friction, double F_S_r, double Q_T) { return probe_friction * F_S_r - Q_T; }
 
 /// [N] C9's margin: the tip anchor's capacity to hold while the shaft is pulled, mu F_Tcyl,r - Q_S
 /// (the anchor slips when < 0).
-double TipHoldMargin(double soil_friction, double F_Tcyl_r, double Q_S);
+inline double TipHoldMargin(double soil_friction, double F_Tcyl_r, double Q_S) { return soil_friction * F_Tcyl_r - Q_S; }
 
 /// True when a TPO advanced the tip [m] less than 1e-3 cone diameters [m]: no advance.
 bool NoAdvance(double tip_advance, double cone_diameter);
@@ -102,8 +102,29 @@ struct MotionPowers {
 /// The rates of the works of eqs. (1)-(6) [W] in stage s: the shaft's radial work is W_SE in SE and
 /// TPO (eq. 2 books all shaft expansion, also while it holds its force) and W_SC in SC; the tip
 /// anchor's is W_TAE in TAE, SC and SR (expanding to hold its target) and W_TAC in TAC; W_TP and
-/// W_TO in TPO; W_SR in SR.
-Works WorkRates(Stage s, const MotionPowers& p);
+/// W_TO in TPO; W_SR in SR. (Inline: the ROM calls it in every right-hand side.)
+inline Works WorkRates(Stage s, const MotionPowers& p) {
+  Works w;
+  switch (s) {
+    case Stage::SE: w.W_SE = p.shaft_radial; break;
+    case Stage::TPO:
+      w.W_SE = p.shaft_radial;
+      w.W_TP = p.push;
+      w.W_TO = p.lateral;
+      break;
+    case Stage::TAE: w.W_TAE = p.tip_radial; break;
+    case Stage::SC:
+      w.W_SC = p.shaft_radial;
+      w.W_TAE = p.tip_radial;
+      break;
+    case Stage::SR:
+      w.W_SR = p.retraction;
+      w.W_TAE = p.tip_radial;
+      break;
+    case Stage::TAC: w.W_TAC = p.tip_radial; break;
+  }
+  return w;
+}
 
 /// w += rate dt, term by term.
 void AddWorks(Works& w, const Works& rate, double dt);

@@ -63,4 +63,10 @@ std::string ShippedParamsFile() {
   return fs::is_regular_file(p, ec) ? p : "";
 }
 
+std::string ShippedCalibrationFile() {
+  std::string p = FindData().root + "/calibration/paper.toml";
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) ? p : "";
+}
+
 }  // namespace burrow

@@ -36,5 +36,7 @@ std::string DataOriginText(const DataLocation& where);
 std::string ShippedSceneFile();
 /// The study's calibrated parameters, <data>/calibrated/wang2024.toml, or "" when it is missing.
 std::string ShippedParamsFile();
+/// The calibration behind them, <root>/calibration/paper.toml, or "" when it is missing.
+std::string ShippedCalibrationFile();
 
 }  // namespace burrow
