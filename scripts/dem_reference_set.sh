@@ -61,6 +61,9 @@ done
 for s in 1 2; do add "N1/ip_s$s" "--set gravity.N=1 --set dem.seed=$s --set ip.install=ip"; done
 # the other reading of the study's oscillation: the whole cone translated sideways (probe.cone_motion)
 for s in 1 2; do add "N1/translate_s$s" "--set gravity.N=1 --set dem.seed=$s --set probe.cone_motion=translate"; done
+# the peak test run to ER_S 0.25 whether or not its force is steady there (F_S,r,peak, hence every
+# target, from a force still rising)
+add "N1/peak0.25_s1" "--set gravity.N=1 --set dem.seed=1 --set dem.peak_expansion=0.25 --set dem.peak_steady_rise=0"
 
 list() {
   for t in "${ORDER[@]}"; do
@@ -84,7 +87,7 @@ run() {
   t0=$(date +%s%N)
   OMP_WAIT_POLICY=passive $cmd > "$tmp/stdout.txt" 2>> >(tr '\r' '\n' | grep --line-buffered -v '^  cycle:' >> "$tmp/stderr.txt") || rc=$?
   local wall
-  wall=$(( ($(date +%s%N) - t0) / 1000000 ))e-3
+  wall=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
   # every session's command and wall time, in order
   python3 - "$tmp" "$cmd" "$wall" "$rc" "$("$BURROW" --version 2>/dev/null || echo unknown)" \
     "$commit" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" "$SCENE" "$(sha256sum "$BURROW" | cut -d' ' -f1)" <<'PY'
