@@ -125,6 +125,12 @@ double KineticEnergy(const DemState& s) {
   return ke;
 }
 
+double NetForceSum(const DemState& s) {
+  double sum = 0.0;
+  for (int i = 0; i < s.size(); ++i) sum += std::sqrt(s.fx[i] * s.fx[i] + s.fy[i] * s.fy[i] + s.fz[i] * s.fz[i]);
+  return sum;
+}
+
 BedSummary SettleColumn(const DemModel& model, const BedSpec& bed, DemState& s, DemWorkspace& ws, int threads) {
   BedSummary out;
   double M = 0.0, d_mean = 0.0;

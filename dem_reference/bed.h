@@ -59,6 +59,10 @@ int CapSpeeds(DemState& state, double cap);
 /// [J] translational + rotational kinetic energy (cheap; no contact terms).
 double KineticEnergy(const DemState& state);
 
+/// [N] sum over the grains of |total force| (contacts, walls, gravity) at the state's positions: 0 in
+/// static equilibrium (rattlers carry none). Needs state.forces_valid.
+double NetForceSum(const DemState& state);
+
 /// One PRM zone of the chamber: an annulus with its own uniform diameter range.
 struct PrmZone {
   double r_inner = 0.0;  ///< [m] inner radius of the annulus (0 for the central zone)

@@ -154,7 +154,7 @@ BedSetup MakeBedSetup(const Scene& sc) {
   if (const double N0 = sc.dem.prepare_gravity; N0 > 0.0 && N0 != sc.gravity.N) {
     const BedSetup prep = PreparationSetup(sc);
     b.prepare_g = prep.spec.gravity[2] * -1.0;
-    b.inputs = prep.inputs + "derived_stage=equilibrated/1\ngravity.g=" + FormatValue(sc.gravity.g) + "\n";
+    b.inputs = prep.inputs + "derived_stage=equilibrated/2\ngravity.g=" + FormatValue(sc.gravity.g) + "\n";
     b.key = Fnv1a(b.inputs);
   }
   return b;
@@ -268,7 +268,8 @@ Equilibration EquilibrateBed(const BedSetup& setup, Bed& bed, DemWorkspace& ws, 
   const DemState& s0 = bed.state;
   double M = 0.0, d_mean = 0.0;
   for (int i = 0; i < s0.size(); ++i) M += s0.mass[i], d_mean += 2.0 * s0.radius[i] / s0.size();
-  const double scale = M * std::max(-setup.spec.gravity[2], 1e-300) * d_mean;
+  const double weight = M * std::max(-setup.spec.gravity[2], 1e-300);
+  const double scale = weight * d_mean;
   DemRunOptions o;
   o.threads = ctl.threads;
   bed.state.forces_valid = false;  // the forces of the new gravity
@@ -277,8 +278,10 @@ Equilibration EquilibrateBed(const BedSetup& setup, Bed& bed, DemWorkspace& ws, 
     if (out.steps >= setup.max_steps) {
       out.status = BedStatus::kNotSettled;
       out.message = "the equilibration under g = " + FormatValue(-setup.spec.gravity[2]) +
-                    " m/s2 did not reach E_kin / (M g d) < " + FormatValue(setup.ke_ratio_stop) + " in " +
-                    std::to_string(setup.max_steps) + " steps (dem.settle_max_steps); last ratio " + FormatValue(out.ke_ratio);
+                    " m/s2 did not reach E_kin / (M g d) < " + FormatValue(setup.ke_ratio_stop) +
+                    " with the unbalanced force < " + FormatValue(kEquilibriumForceRatio) + " in " +
+                    std::to_string(setup.max_steps) + " steps (dem.settle_max_steps); last ratios " +
+                    FormatValue(out.ke_ratio) + ", " + FormatValue(out.unbalanced_force);
       break;
     }
     o.n_steps = std::min(setup.check_every, setup.max_steps - out.steps);
@@ -292,8 +295,10 @@ Equilibration EquilibrateBed(const BedSetup& setup, Bed& bed, DemWorkspace& ws, 
       break;
     }
     out.ke_ratio = bed.ke_ratio = KineticEnergy(bed.state) / scale;
-    if (ctl.progress) ctl.progress(bed);
-    if (out.steps >= setup.min_steps && out.ke_ratio < setup.ke_ratio_stop) break;
+    out.unbalanced_force = NetForceSum(bed.state) / weight;
+    if (ctl.equilibrium_progress) ctl.equilibrium_progress(out);
+    if (out.steps >= setup.min_steps && out.ke_ratio < setup.ke_ratio_stop && out.unbalanced_force < kEquilibriumForceRatio)
+      break;
     if (ctl.stop && ctl.stop()) {
       out.status = BedStatus::kInterrupted;
       out.message = "stopped by request after " + std::to_string(out.steps) + " steps of the equilibration";

@@ -107,6 +107,7 @@ struct BedControl {
   std::function<void(const Bed&)> progress;    ///< after every check
   std::function<bool()> stop;                  ///< polled after every check: true stops (kInterrupted,
                                                ///< after the checkpoint)
+  std::function<void(const struct Equilibration&)> equilibrium_progress;  ///< EquilibrateBed's, after every check
 };
 
 struct BedRun {
@@ -125,15 +126,24 @@ struct Equilibration {
   std::string message;        ///< why, when not settled
   std::int64_t steps = 0;     ///< [steps]
   double ke_ratio = 0;        ///< [-] E_kin / (M |g| d_mean) at the end
+  double unbalanced_force = 0;  ///< [-] sum |net force on a grain| / (M |g|) at the end
   double wall_time = 0;       ///< [s]
   double max_overlap_ratio = 0;  ///< [-] largest overlap / radius seen
 };
 
+/// [-] EquilibrateBed's limit on the unbalanced force, sum |net force on a grain| / (M |g|). A bed
+/// whose gravity changes at once oscillates elastically about its new equilibrium; at the turning
+/// points the grains are at rest (the kinetic energy passes the settling criterion) while the stress
+/// is far from the weight's (measured: 15 g from 1 g, the core's vertical stress at 0.6 of rho_b g z
+/// there) and the net forces are largest. Both small together means the oscillation has died out.
+inline constexpr double kEquilibriumForceRatio = 1e-2;
+
 /// Takes a settled bed (prepared under setup.prepare_g) to equilibrium under the set-up's gravity
-/// with the real friction: steps until E_kin / (M |g| d_mean) < setup.ke_ratio_stop (at least
-/// setup.min_steps, at most setup.max_steps). The tangential springs are kept (the assembly is the
-/// same, only its load changes); bed.ke_ratio follows the ratio for control.progress. Never throws on
-/// numerical trouble (status kFailed).
+/// with the real friction: steps until E_kin / (M |g| d_mean) < setup.ke_ratio_stop and the
+/// unbalanced force is below kEquilibriumForceRatio (at least setup.min_steps, at most
+/// setup.max_steps). The tangential springs are kept (the assembly is the same, only its load
+/// changes); control.equilibrium_progress follows both ratios. Never throws on numerical trouble
+/// (status kFailed).
 Equilibration EquilibrateBed(const BedSetup& setup, Bed& bed, DemWorkspace& ws, const BedControl& control);
 
 /// The model of a phase (1: settle friction, 2: real friction).

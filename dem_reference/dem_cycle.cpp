@@ -281,8 +281,9 @@ namespace {
 // prescribed shaft expansion with the loads recorded
 class PeakDriver : public ProbeDriver {
  public:
-  PeakDriver(const ProbeDimensions& d, const ProbePose& pose, double velocity, double ER_end, double filter_time, double t0)
-      : probe_(d, pose, Rates(velocity), t0), R_S_(d.shaft_radius), ER_end_(ER_end), tau_(filter_time) {
+  PeakDriver(const ProbeDimensions& d, const ProbePose& pose, double velocity, const PeakCriterion& crit,
+             double filter_time, double t0)
+      : probe_(d, pose, Rates(velocity), t0), R_S_(d.shaft_radius), ER_max_(crit.ER_max), tau_(filter_time), curve_(crit) {
     slot_ = probe_.Slot(ProbePartKind::Shaft);
   }
   const std::vector<ProbePart>& PartsAt(double t) override { return probe_.PartsAt(t); }
@@ -295,12 +296,15 @@ class PeakDriver : public ProbeDriver {
     }
     else F_ += (tau_ > 0 ? dt / (tau_ + dt) : 1.0) * (F - F_);
     double ER = probe_.pose().u_S / R_S_;
-    if (dt > 0.0) {
-      if (F_ > out.F_peak) out.F_peak = F_, out.ER_at_peak = ER;
-      if (++steps_ % 20 == 0) out.ER.push_back(ER), out.F_S_r.push_back(F_);
+    if (dt > 0.0 && ++steps_ % 20 == 0) {
+      out.ER.push_back(ER), out.F_S_r.push_back(F_);
+      steady_ = curve_.Add(ER, F_);
+      out.F_peak = curve_.largest(), out.ER_at_peak = curve_.ER_at_largest(), out.last_rise = curve_.last_rise();
+      if (steady_) return false;
     }
-    return ER < ER_end_;
+    return ER < ER_max_;
   }
+  bool steady() const { return steady_; }
   ShaftPeakTest out;
 
  private:
@@ -310,8 +314,9 @@ class PeakDriver : public ProbeDriver {
     return r;
   }
   ProbeController probe_;
-  double R_S_, ER_end_, tau_, F_ = 0.0;
-  bool started_ = false;
+  double R_S_, ER_max_, tau_, F_ = 0.0;
+  PeakCurve curve_;
+  bool started_ = false, steady_ = false;
   long steps_ = 0;
   int slot_ = -1;
 };
@@ -338,13 +343,30 @@ double KeRatio(const DemModel& model, const DemState& s) {
 }
 }  // namespace
 
+bool PeakCurve::Add(double ER, double F) {
+  const double before_all = largest();
+  if (largest_.empty() || F > before_all) ER_at_largest_ = ER;
+  ER_.push_back(ER);
+  largest_.push_back(std::max(F, before_all));
+  if (ER < crit_.window) return false;
+  // the largest force up to one window earlier (samples ascend in ER)
+  auto it = std::upper_bound(ER_.begin(), ER_.end(), ER - crit_.window);
+  if (it == ER_.begin()) return false;
+  const double before = largest_[size_t(it - ER_.begin()) - 1];
+  if (before <= 0.0) return false;
+  last_rise_ = largest() / before - 1.0;
+  if (last_rise_ >= crit_.rise) rose_ = true;
+  return crit_.rise > 0.0 && rose_ && last_rise_ < crit_.rise;
+}
+
 ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorkspace& ws, const ProbeDimensions& d,
-                               const ProbePose& pose, double velocity, double ER_end, double filter_time, int threads) {
-  PeakDriver drv(d, pose, velocity, ER_end, filter_time, state.time);
+                               const ProbePose& pose, double velocity, const PeakCriterion& criterion,
+                               double filter_time, int threads) {
+  PeakDriver drv(d, pose, velocity, criterion, filter_time, state.time);
   DemRunOptions o;
   o.threads = threads;
   o.probe = &drv;
-  o.n_steps = std::int64_t(std::ceil(ER_end * d.shaft_radius / velocity / model.dt)) + 10;
+  o.n_steps = std::int64_t(std::ceil(criterion.ER_max * d.shaft_radius / velocity / model.dt)) + 10;
   state.forces_valid = false;
   state.contacts.valid = false;
   DemSummary r = DemAdvance(model, state, ws, o);
@@ -353,6 +375,7 @@ ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorksp
   // test ends there and the peak is the largest force before (reported as "overlap_limit")
   if (r.status == DemStatus::kExcessiveOverlap && drv.out.F_peak > 0.0) drv.out.status = "overlap_limit";
   else if (r.status != DemStatus::kOk && r.status != DemStatus::kStoppedByObserver) drv.out.status = r.BriefReport();
+  else if (!drv.steady() && criterion.rise > 0.0) drv.out.status = "not_steady";
   drv.out.ER_end = drv.out.ER.empty() ? 0.0 : drv.out.ER.back();
   return drv.out;
 }

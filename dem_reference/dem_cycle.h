@@ -127,22 +127,53 @@ class DemCycleMachine : public ProbeDriver {
 };
 
 /// The constant-velocity shaft expansion that gives F_S,r,peak (sec. 3, Step I; Fig. 7's dashed
-/// lines): the shaft expands at `velocity` [m/s] to `ER_end`; the curve holds the filtered F_S,r
-/// against ER_S; peak = its largest value.
+/// lines): the shaft expands at `velocity` [m/s] until its force is steady ("the value is constant for
+/// further expansion") or to ER_max; the curve holds the filtered F_S,r against ER_S; peak = its
+/// largest value.
+/// Steady: the largest filtered force so far exceeds the largest up to `window` of ER_S earlier by
+/// less than `rise` of it (the largest, not the current value: the grains' noise neither ends the
+/// test early nor keeps it going), after it has once risen by more (a shaft that has not yet met
+/// the load-bearing grains is not at its peak). rise = 0: no test, the expansion runs to ER_max.
+struct PeakCriterion {
+  double ER_max = 0.5;  ///< [-] the expansion stops here if not steady before
+  double window = 0.05; ///< [-] ER_S
+  double rise = 0.03;   ///< [-] relative
+};
+/// The peak test's curve and its steadiness (PeakCriterion), fed one filtered sample at a time.
+class PeakCurve {
+ public:
+  explicit PeakCurve(const PeakCriterion& c) : crit_(c) {}
+  /// Adds (ER_S, F_S,r) with ER_S ascending; returns whether the force is now steady.
+  bool Add(double ER, double F);
+  double largest() const { return largest_.empty() ? 0.0 : largest_.back(); }  ///< [N]
+  double ER_at_largest() const { return ER_at_largest_; }                      ///< [-]
+  double last_rise() const { return last_rise_; }  ///< [-] see ShaftPeakTest::last_rise
+
+ private:
+  PeakCriterion crit_;
+  std::vector<double> ER_, largest_;  // [-], [N] the largest force up to each sample
+  double ER_at_largest_ = 0.0, last_rise_ = 0.0;
+  bool rose_ = false;
+};
+
 struct ShaftPeakTest {
   double F_peak = 0.0;               ///< [N]
   double ER_at_peak = 0.0;           ///< [-]
-  std::vector<double> ER, F_S_r;     ///< [-], [N] (one row per `record_every` steps)
+  std::vector<double> ER, F_S_r;     ///< [-], [N] (one row per 20 steps)
   double ER_end = 0.0;               ///< [-] where the test ended
-  /// "ok" (reached ER_end), "overlap_limit" (grains reached the engine's overlap limit first: the
-  /// peak is the largest force before), or the engine's reason for stopping
+  /// [-] (largest force so far) / (largest `window` earlier) - 1 at the end (0 before one window)
+  double last_rise = 0.0;
+  /// "ok" (steady before ER_max), "not_steady" (reached ER_max still rising: the peak is the largest
+  /// force to there), "overlap_limit" (grains reached the engine's overlap limit first: the peak is
+  /// the largest force before), or the engine's reason for stopping
   std::string status = "ok";
   std::int64_t steps = 0;
 };
 
 /// Runs the peak test on `state` (pass a copy: the test's expansion is not part of the cycle).
 ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorkspace& ws, const ProbeDimensions& d,
-                               const ProbePose& pose, double velocity, double ER_end, double filter_time, int threads);
+                               const ProbePose& pose, double velocity, const PeakCriterion& criterion,
+                               double filter_time, int threads);
 
 /// Wished-in-place probe: the grains overlapping the closed probe at `pose` are removed and the bed
 /// settles around the fixed probe until E_kin / (M |g| d_mean) < ke_ratio_stop (or max_steps).

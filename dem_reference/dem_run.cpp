@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 // the bed is good enough for the probe's stages to go on
 bool BedUsable(RunStatus status) { return status == RunStatus::Ok || status == RunStatus::PorosityOffTarget; }
 // the peak test's own words (ShaftPeakTest::status)
-bool PeakOk(const std::string& s) { return s == "ok"; }
+bool PeakOk(const std::string& s) { return s == "ok" || s == "not_steady"; }
 bool PeakOverlapLimited(const std::string& s) { return s == "overlap_limit"; }
 
 double Since(std::chrono::steady_clock::time_point t0) {
@@ -190,19 +190,19 @@ bool BedStage(Context& c) {
       BedControl ctl;
       ctl.threads = res.threads;
       ctl.stop = [&] { return c.Stop(); };
-      std::int64_t steps = 0;
-      ctl.progress = [&](const Bed& b) {
-        steps += su.check_every;
+      ctl.equilibrium_progress = [&](const Equilibration& e) {
         c.Report(DemProgress::Kind::kStatus, DemStage::kBed,
-                 Printf("dem: equilibrium under g = %.4g m/s2: ~%lld steps, KE ratio %.3g (stop < %.3g), %.0f s",
-                        c.scene.gravity.g, static_cast<long long>(steps), b.ke_ratio, su.ke_ratio_stop, Since(t0)));
+                 Printf("dem: equilibrium under g = %.4g m/s2: %lld steps, KE ratio %.3g (stop < %.3g), unbalanced force %.3g "
+                        "(stop < %.3g), %.0f s",
+                        c.scene.gravity.g, static_cast<long long>(e.steps), e.ke_ratio, su.ke_ratio_stop, e.unbalanced_force,
+                        kEquilibriumForceRatio, Since(t0)));
       };
       Equilibration e = EquilibrateBed(su, bed, ws, ctl);
       c.Report(DemProgress::Kind::kStatusEnd, DemStage::kBed, "");
       res.bed.max_overlap_ratio = std::max(res.bed.max_overlap_ratio, e.max_overlap_ratio);
       equilibration = {{"prepare_gravity_N", c.scene.dem.prepare_gravity}, {"prepare_g", su.prepare_g},
                        {"prepared_key", KeyHex(prep.key)}, {"steps", e.steps}, {"ke_ratio", e.ke_ratio},
-                       {"settled", e.status == BedStatus::kSettled}, {"wall_time_s", e.wall_time},
+                       {"unbalanced_force", e.unbalanced_force}, {"settled", e.status == BedStatus::kSettled}, {"wall_time_s", e.wall_time},
                        {"max_overlap", e.max_overlap_ratio}, {"source", "equilibrated"}};
       if (e.status == BedStatus::kFailed) throw NumericalError("dem bed: " + e.message);
       if (e.status == BedStatus::kInterrupted) {
@@ -745,16 +745,21 @@ bool CycleStage(Context& c) {
   const double surface = res.bed_measurement.surface_height;
   DemWorkspace ws;
 
-  // F_S,r,peak: constant radial velocity cycle.peak_velocity to ER_S = dem.peak_expansion
+  // F_S,r,peak: constant radial velocity cycle.peak_velocity until the force is steady
   c.Note(DemStage::kCycle, "  cycle: constant-velocity shaft expansion for F_S,r,peak ...");
   DemState copy = st;
-  res.peak = RunShaftPeakTest(model, copy, ws, c.dims, c.pose, sc.cycle.peak_velocity, sc.dem.peak_expansion,
-                              sc.dem.load_filter_time, res.threads);
+  PeakCriterion crit;
+  crit.ER_max = sc.dem.peak_expansion;
+  crit.window = sc.dem.peak_steady_window;
+  crit.rise = sc.dem.peak_steady_rise;
+  res.peak = RunShaftPeakTest(model, copy, ws, c.dims, c.pose, sc.cycle.peak_velocity, crit, sc.dem.load_filter_time,
+                              res.threads);
   res.peak_ran = true;
   const ShaftPeakTest& peak = res.peak;
   c.probe_steps += peak.steps;
   res.json["peak_test"] = {{"F_S_r_peak", peak.F_peak}, {"ER_at_peak", peak.ER_at_peak},
                               {"velocity", sc.cycle.peak_velocity}, {"ER_end", sc.dem.peak_expansion},
+                              {"steady_window", crit.window}, {"steady_rise", crit.rise}, {"last_rise", peak.last_rise},
                               {"steps", peak.steps}, {"status", peak.status}, {"ER_reached", peak.ER_end}};
   if (!PeakOk(peak.status) && !PeakOverlapLimited(peak.status)) {
     c.status = RunStatus::DemFailure;

@@ -209,6 +209,10 @@ std::string InstallReport(const Scene& sc, const DemRunResult& res) {
 // ---- the cycle: report and files --------------------------------------------------------------------
 
 std::string PeakWarning(const DemRunResult& res) {
+  if (res.peak.status == "not_steady")
+    return "\nwarning: the constant-velocity expansion's force was still rising at ER_S " +
+           FormatNumber("%.3f", res.peak.ER_end) + " (dem.peak_expansion; " + FormatNumber("%.1f", 100.0 * res.peak.last_rise) +
+           " % over the last dem.peak_steady_window): F_S,r,peak is the largest force to there\n";
   if (res.peak.status != "overlap_limit") return "";
   return "\nwarning: the constant-velocity expansion reached the overlap limit at ER_S " +
          FormatNumber("%.3f", res.peak.ER_end) + " before its force was steady; F_S,r,peak is the largest force before it\n";
@@ -228,7 +232,8 @@ std::string CycleReport(const Scene& sc, const DemRunResult& res) {
       << res.cycle_steps << " steps, " << FormatNumber("%.1f", res.cycle_wall_time_s) << " s wall)\n"
       << StageTable(out) << "\n" << WorksText(out)
       << "F_S,r,peak = " << FormatNumber("%.4g", out.F_S_r_peak) << " N (constant " << FormatValue(sc.cycle.peak_velocity)
-      << " m/s to ER_S " << FormatValue(sc.dem.peak_expansion) << "), F_S,r,target = " << FormatNumber("%.4g", out.F_S_r_target)
+      << " m/s to ER_S " << FormatNumber("%.3g", res.peak.ER_end)
+      << (res.peak.status == "ok" && sc.dem.peak_steady_rise > 0.0 ? ", steady" : "") << "), F_S,r,target = " << FormatNumber("%.4g", out.F_S_r_target)
       << " N, F_Tcyl,r,target = " << FormatNumber("%.4g", out.F_Tcyl_r_target) << " N\n"
       << "advance " << FormatNumber("%.3f", 100 * res.shaft_advance) << " cm, status " << out.status
       << (out.message.empty() ? "" : " (" + out.message + ")") << "\n";

@@ -327,8 +327,16 @@ std::vector<ParamDef> BuildTable() {
            "the run stops when a grain's overlap / radius exceeds this while the probe moves (Hertz assumes small "
            "overlaps; the bed's settling always uses 0.05)",
            REAL(dem.max_overlap)),
-      Real("dem.peak_expansion", "-", 1.0, 0.25, 0.0, true, 5.0, false,
-           "ER_S at which the constant-velocity expansion that gives F_S,r,peak stops", REAL(dem.peak_expansion)),
+      Real("dem.peak_expansion", "-", 1.0, 0.5, 0.0, true, 5.0, false,
+           "ER_S at which the constant-velocity expansion that gives F_S,r,peak stops if its force is not steady "
+           "before (the study's functional limit C2)", REAL(dem.peak_expansion)),
+      Real("dem.peak_steady_window", "-", 1.0, 0.05, 0.0, true, 5.0, false,
+           "ER_S window of the peak test's steadiness: the largest force so far against the largest one window earlier",
+           REAL(dem.peak_steady_window)),
+      Real("dem.peak_steady_rise", "-", 1.0, 0.03, 0.0, false, 1.0, false,
+           "the peak test's force is steady (F_S,r,peak found, the test stops) when it rose less than this fraction "
+           "over the last dem.peak_steady_window (0: no test, the expansion runs to dem.peak_expansion)",
+           REAL(dem.peak_steady_rise)),
       Real("dem.load_filter_time", "s", 1.0, 0.002, 0.0, false, 10.0, false,
            "time constant of the low-pass filter of the measured loads that the criteria C1-C10 test (0: none)",
            REAL(dem.load_filter_time)),

@@ -127,7 +127,9 @@ struct DemSceneSpec {
   int vtk_every = {};               ///< [steps] VTK snapshot interval (0: only the final bed)
   double probe_stiffness_scale = {};  ///< [-] G_scale while the probe moves (0: dem.stiffness_scale)
   double max_overlap = {};          ///< [-] overlap / radius limit while the probe moves
-  double peak_expansion = {};       ///< [-] ER_S where the constant-velocity expansion for F_S,r,peak stops
+  double peak_expansion = {};       ///< [-] ER_S where the constant-velocity expansion for F_S,r,peak stops if not steady
+  double peak_steady_window = {};   ///< [-] ER_S window of the peak test's steadiness criterion
+  double peak_steady_rise = {};     ///< [-] relative rise over the window below which the force is steady (0: no test)
   double load_filter_time = {};     ///< [s] low-pass time constant of the loads the criteria test
   double servo_damping = {};        ///< [N s/m] actuator damping of the force-controlled anchors
   double max_stage_time = {};       ///< [s] simulated time limit of one DEM cycle stage

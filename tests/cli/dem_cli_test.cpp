@@ -157,10 +157,21 @@ TEST(DemCli, OneAssemblyTakenToEquilibriumUnderEachGravity) {
   EXPECT_EQ(e5["prepared_key"], key1);
   EXPECT_EQ(e5["settled"], true);
   EXPECT_GT(e5["steps"].get<int>(), 0);
+  EXPECT_LT(e5["unbalanced_force"].get<double>(), 1e-2);  // at rest and in balance, not at a turning point
   EXPECT_EQ(j5["bed"]["particles"], j1["bed"]["particles"]);  // the same assembly
-  // the stress at the deepest level grows with the gravity (5x, within the packing's noise)
-  const double s1 = j1["bed"]["profile"][0]["sigma_v_plane"], s5 = j5["bed"]["profile"][0]["sigma_v_plane"];
-  EXPECT_NEAR(s5 / s1, 5.0, 1.0);
+  // in static equilibrium the force across every level's plane is the weight above it (the deepest
+  // plane, below most grain centres, excepted); at a turning point of the elastic oscillation a
+  // changed gravity sets off, it is not
+  auto in_balance = [](const nlohmann::json& bed) {
+    const auto& p = bed["profile"];
+    for (size_t k = 1; k < p.size(); ++k)
+      EXPECT_NEAR(p[k]["sigma_v_plane"].get<double>() / p[k]["sigma_v_weight"].get<double>(), 1.0, 0.03)
+          << "level " << k << " at z " << p[k]["z"];
+  };
+  in_balance(j1["bed"]);
+  in_balance(j5["bed"]);
+  const double s1 = j1["bed"]["profile"][1]["sigma_v_plane"], s5 = j5["bed"]["profile"][1]["sigma_v_plane"];
+  EXPECT_NEAR(s5 / s1, 5.0, 0.25);
   EXPECT_LT(std::abs(j5["bed"]["porosity"].get<double>() - j1["bed"]["porosity"].get<double>()), 0.02);
 
   auto again = Burrow(base + " --set gravity.N=5 --out " + (dir / "n5b").string());
@@ -174,8 +185,9 @@ TEST(DemCli, OneAssemblyTakenToEquilibriumUnderEachGravity) {
   ASSERT_EQ(moon.status, 0) << moon.err;
   auto jm = nlohmann::json::parse(moon.out);
   EXPECT_EQ(jm["bed"]["equilibration"]["prepared_key"], key1);
-  const double sm = jm["bed"]["profile"][0]["sigma_v_plane"];
-  EXPECT_NEAR(sm / s1, 1.0 / 6.0, 0.05);
+  in_balance(jm["bed"]);
+  const double sm = jm["bed"]["profile"][1]["sigma_v_plane"];
+  EXPECT_NEAR(sm / s1, 1.0 / 6.0, 0.01);
   fs::remove_all(dir);
 }
 
@@ -234,9 +246,12 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   fs::create_directories(dir);
   const fs::path scene = dir / "tiny.toml", cache = dir / "cache", out = dir / "out";
   std::ofstream(scene) << kTinyProbeScene;
-  auto r = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
-                  " --threads 1 --no-plots --stage cycle --set ip.install=wished_in_place"
-                  " --set cycle.advance_max=0.3 --out " + out.string());
+  // the peak test to ER_S 0.25 without the steadiness test: grains 2/3 of the shaft's diameter leave
+  // its force at noise level (flat) until ER_S 0.1, which that test would take for the peak
+  const std::string sets = " --set ip.install=wished_in_place --set cycle.advance_max=0.3"
+                           " --set dem.peak_expansion=0.25 --set dem.peak_steady_rise=0";
+  auto r = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() + " --threads 1 --no-plots --stage cycle" +
+                  sets + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   burrow_test::ExpectGolden(j, "dem_tiny_cycle.json");
@@ -280,8 +295,8 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   // again: the installed state comes from the cache and the cycle is the same, bit for bit
   const fs::path out2 = dir / "out2";
   auto r2 = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
-                   " --threads 1 --no-plots --stage cycle --set ip.install=wished_in_place"
-                   " --set cycle.advance_max=0.3 --out " + out2.string());
+                   " --threads 1 --no-plots --stage cycle" + sets + " --out " +
+                   out2.string());
   ASSERT_EQ(r2.status, 0) << r2.err;
   EXPECT_NE(r2.err.find("installed state loaded from the cache"), std::string::npos) << r2.err;
   auto j2 = nlohmann::json::parse(std::ifstream(out2 / "summary.json"));
@@ -293,8 +308,8 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   // --stage se: the shaft expansion at depth only (peak test, then SE), the same SE as the cycle's
   const fs::path out3 = dir / "out3";
   auto r3 = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() +
-                   " --threads 1 --no-plots --stage se --set ip.install=wished_in_place"
-                   " --set cycle.advance_max=0.3 --out " + out3.string());
+                   " --threads 1 --no-plots --stage se" + sets + " --out " +
+                   out3.string());
   ASSERT_EQ(r3.status, 0) << r3.err;
   auto j3 = nlohmann::json::parse(std::ifstream(out3 / "summary.json"));
   ASSERT_EQ(j3["stages"].size(), 1u) << j3.dump(1);

@@ -317,6 +317,49 @@ TEST(DemCycleMachine, RejectsAMissingPeakForce) {
   EXPECT_THROW(DemCycleMachine(setup, 0.5, 0.0), InputError);
 }
 
+// the peak test's steadiness: a force still rising by more than the allowed fraction per window is
+// never steady; a saturating one is, where its rise over the window first falls below the fraction
+TEST(PeakCurve, SteadyWhereTheRiseOverTheWindowFallsBelowTheFraction) {
+  PeakCriterion c;  // window 0.05, rise 0.03
+  const double dER = 1e-4;
+  PeakCurve rising(c);
+  for (double ER = dER; ER <= 0.5; ER += dER) ASSERT_FALSE(rising.Add(ER, 1000.0 * (1.0 + ER))) << ER;  // +3.4 %..5 %
+  EXPECT_NEAR(rising.last_rise(), 0.05 / 1.45, 1e-3);
+
+  PeakCurve saturating(c);
+  auto F = [](double ER) { return 1000.0 * (1.0 - std::exp(-ER / 0.05)); };
+  double steady_at = 0.0;
+  for (double ER = dER; ER <= 0.5 && steady_at == 0.0; ER += dER)
+    if (saturating.Add(ER, F(ER))) steady_at = ER;
+  // F(ER) / F(ER - 0.05) = 1.03: exp(-ER / 0.05) = 0.03 / (1.03 e - 1)
+  const double expected = -0.05 * std::log(0.03 / (1.03 * std::exp(1.0) - 1.0));
+  EXPECT_NEAR(steady_at, expected, 2 * dER);
+  EXPECT_NEAR(saturating.largest(), F(steady_at), 1e-9);
+  EXPECT_NEAR(saturating.ER_at_largest(), steady_at, 1e-12);
+}
+
+// a flat start is not the peak; a spike in the plateau neither ends the test before a window has
+// passed nor keeps it going; with rise 0 the test never ends by steadiness
+TEST(PeakCurve, NoiseSpikeIsTheLargestForceAndNoTestWithRiseZero) {
+  PeakCriterion c;
+  const double dER = 1e-3;
+  PeakCurve flat(c);
+  double steady_at = 0.0;
+  for (int k = 1; k <= 500 && steady_at == 0.0; ++k) {
+    const double ER = k * dER;
+    // flat (no load-bearing contact yet) to 0.08, rising to 0.18, then a plateau with a spike
+    const double F = ER < 0.08 ? 1.0 : ER < 0.18 ? 10000.0 * (ER - 0.08) : (k == 200 ? 1500.0 : 1000.0);
+    if (flat.Add(ER, F)) steady_at = ER;
+  }
+  EXPECT_NEAR(steady_at, 0.25, 1.5 * dER);  // one window after the spike (0.2) raised the largest force
+  EXPECT_DOUBLE_EQ(flat.largest(), 1500.0);
+  EXPECT_NEAR(flat.ER_at_largest(), 0.2, 1e-9);
+
+  c.rise = 0.0;
+  PeakCurve off(c);
+  for (int k = 1; k <= 500; ++k) ASSERT_FALSE(off.Add(k * dER, 1000.0));
+}
+
 TEST(RemoveParticles, KeepsTheOthersInOrderWithTheirIds) {
   DemState s;
   for (int i = 0; i < 5; ++i) {

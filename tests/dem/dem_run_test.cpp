@@ -127,7 +127,9 @@ TEST_F(DemRunTest, StopInTheIpWithTheCachedBedSaysInterrupted) {
 
 const std::vector<std::string> kCycleSets = {"ip.install=wished_in_place", "cycle.advance_max=0.3",
                                              "dem.freeze_distance=0.002", "dem.checkpoint_every=2000",
-                                             "dem.record_every=30", "dem.porosity_tolerance=1e-9"};
+                                             "dem.record_every=30", "dem.porosity_tolerance=1e-9",
+                                             // the peak test to ER_S 0.25: SE then spans several chunks
+                                             "dem.peak_expansion=0.25", "dem.peak_steady_rise=0"};
 
 // the summary JSON without its wall times (the only numbers a resumed run may change)
 nlohmann::json WithoutWallTimes(nlohmann::json j) {
