@@ -68,8 +68,9 @@ void AddDemEnsembleCommand(CLI::App& app) {
     else if (a->json != "-") std::fputs(md.c_str(), stdout);
     if (!a->figures.empty()) {
       EnsureDirectory(a->figures);
-      for (const auto& f : study::EnsembleCurveData(ensembles)) WriteFileAtomic(a->figures + "/" + f.name, f.content);
-      for (const auto& spec : study::EnsembleFigures(ensembles)) {
+      const study::EnsembleCurves curves = study::EnsembleCurveFigures(ensembles);
+      for (const auto& f : curves.data) WriteFileAtomic(a->figures + "/" + f.name, f.content);
+      for (const auto& spec : curves.figures) {
         std::string why;
         if (!Plot(a->figures, spec, &why)) {
           std::fprintf(stderr, "burrow: warning: figures skipped: %s\n", why.c_str());

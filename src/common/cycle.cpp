@@ -106,6 +106,15 @@ RunStatus StatusOf(StageEnd failure) {
   }
 }
 
+std::string FirstCycleEnds(const RunSummary& s, bool with_stage_names) {
+  std::string e;
+  for (const auto& st : s.stages)
+    if (st.cycle == 1)
+      e += (e.empty() ? "" : " ") + (with_stage_names ? std::string(StageName(st.stage)) + ":" : std::string()) +
+           StageEndName(st.end);
+  return e;
+}
+
 nlohmann::json ToJson(const RunSummary& s) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& r : s.stages)

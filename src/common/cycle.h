@@ -141,6 +141,10 @@ struct RunSummary {
   SolverStats solver;
 };
 
+/// The first cycle's stage ends in order: "C1 C4 C6 C7 anchor_slip", or with the stage names
+/// "SE:C1 TPO:C4 TAE:C6 SC:C7 SR:anchor_slip".
+std::string FirstCycleEnds(const RunSummary& s, bool with_stage_names);
+
 /// The summary JSON of docs/summary.md (binding keys from the design's cli.md).
 nlohmann::json ToJson(const RunSummary& s);
 

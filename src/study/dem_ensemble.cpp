@@ -4,10 +4,13 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "calibration/quantities.h"
 #include "common/error.h"
@@ -22,14 +25,6 @@ namespace {
 
 using json = nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// the first cycle's stage ends, e.g. "SE:C1 TPO:C4 TAE:C5 SC:C7 SR:C8 TAC:C10"
-std::string StageEnds(const RunSummary& r) {
-  std::string e;
-  for (const auto& s : r.stages)
-    if (s.cycle == 1) e += (e.empty() ? "" : " ") + std::string(StageName(s.stage)) + ":" + StageEndName(s.end);
-  return e;
-}
 
 std::string Number(double v) { return std::isfinite(v) ? FormatNumber("%.4g", v) : "-"; }
 
@@ -91,22 +86,52 @@ std::string CurveFileStem(const Ensemble& e, const StageForce& f) {
   std::string d = FormatNumber("%.4g", 1e3 * e.cone_diameter);
   std::replace(d.begin(), d.end(), '.', 'p');
   std::string col = f.column;
-  return "ens_N" + N + "_d" + d + "_" + f.stage + "_" + col.substr(0, col.size() - 2);
+  std::string variant;
+  for (char ch : e.variant) variant += std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' ? ch : '-';
+  return "ens_N" + N + "_d" + d + (variant.empty() ? "" : "_" + variant) + "_" + f.stage + "_" +
+         col.substr(0, col.size() - 2);
 }
 
-// the members with a time series: their names (folder) and curves of one stage force
-std::vector<std::pair<std::string, Curve>> MemberCurves(const Ensemble& e, const StageForce& f) {
-  std::vector<std::pair<std::string, Curve>> curves;
+// the members with a time series: their names (folder) and, per entry of kStageForces, its curve
+struct MemberCurves {
+  std::string name;
+  std::vector<Curve> curves;
+};
+std::vector<MemberCurves> ReadMemberCurves(const Ensemble& e) {
+  std::vector<MemberCurves> out;
   for (const auto& dir : e.members) {
     const std::string path = dir + "/timeseries.csv";
     if (!std::filesystem::exists(path)) continue;
     std::vector<std::string> header;
     const auto rows = ReadTimeSeries(path, &header);
-    const auto it = rows.find(f.stage);
-    curves.emplace_back(std::filesystem::path(dir).filename().string(),
-                        it == rows.end() ? Curve{} : CurveOf(it->second, header, f.column));
+    MemberCurves m{std::filesystem::path(dir).filename().string(), {}};
+    for (const auto& f : kStageForces) {
+      const auto it = rows.find(f.stage);
+      m.curves.push_back(it == rows.end() ? Curve{} : CurveOf(it->second, header, f.column));
+    }
+    out.push_back(std::move(m));
   }
-  return curves;
+  return out;
+}
+
+// every scene value that can change a run's physics, as text: the members of one ensemble differ in
+// dem.seed only (dem.threads, the checkpoint, snapshot and record intervals change no number)
+std::map<std::string, std::string> PhysicalValues(Scene scene) {
+  static const std::set<std::string> kIgnored = {"dem.seed", "dem.threads", "dem.checkpoint_every", "dem.vtk_every",
+                                                 "dem.record_every"};
+  std::map<std::string, std::string> v;
+  for (const ParamDef& p : SceneParams()) {
+    if (kIgnored.count(p.key)) continue;
+    if (p.real) v[p.key] = FormatValue(*p.real(scene) / p.to_si);
+    else if (p.integer) v[p.key] = std::to_string(*p.integer(scene));
+    else if (p.text) v[p.key] = *p.text(scene);
+    else if (p.list) {
+      std::string t;
+      for (double x : *p.list(scene)) t += (t.empty() ? "" : ",") + FormatValue(x / p.to_si);
+      v[p.key] = "[" + t + "]";
+    }
+  }
+  return v;
 }
 
 }  // namespace
@@ -128,23 +153,50 @@ std::vector<Ensemble> SummariseEnsembles(const std::vector<std::string>& dirs, c
     RunSummary run;
     std::string status;
   };
-  // (cone diameter, N) -> members, in the order given
-  std::map<std::pair<double, double>, std::vector<Member>> groups;
-  for (const auto& dir : dirs) {
+  struct Group {
+    double cone_diameter, N;
+    std::map<std::string, std::string> values;
+    size_t first;  // the position of its first folder in `dirs`
+    std::vector<Member> members;
+  };
+  // (cone diameter, N, every other physical value) -> members, in the order given
+  std::map<std::tuple<double, double, std::map<std::string, std::string>>, Group> groups;
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const std::string& dir = dirs[i];
     const json dem = ReadDemSummary(dir, "dem-ensemble");
     const Scene scene = LoadSceneWithParams(dir + "/scene.toml", {}, {}).scene;
     Member m{dir, DemRunSummary(dem, dir + "/summary.json"), dem.value("status", std::string("?"))};
-    groups[{scene.probe.cone_diameter, scene.gravity.N}].push_back(std::move(m));
+    auto values = PhysicalValues(scene);
+    Group& g = groups[{scene.probe.cone_diameter, scene.gravity.N, values}];
+    if (g.members.empty()) g = Group{scene.probe.cone_diameter, scene.gravity.N, std::move(values), i, {}};
+    g.members.push_back(std::move(m));
+  }
+  // at each (diameter, gravity) the group with the most members (of equal ones, the first given) is
+  // the ensemble; the others are variants of it, named by the values that differ
+  std::map<std::pair<double, double>, const Group*> main;
+  for (const auto& [key, g] : groups) {
+    const Group*& best = main[{g.cone_diameter, g.N}];
+    if (!best || g.members.size() > best->members.size() ||
+        (g.members.size() == best->members.size() && g.first < best->first))
+      best = &g;
   }
   std::vector<Ensemble> out;
-  for (auto& [key, members] : groups) {
+  for (auto& [key, g] : groups) {
+    const auto& members = g.members;
     Ensemble e;
-    e.cone_diameter = key.first;
-    e.N = key.second;
+    e.cone_diameter = g.cone_diameter;
+    e.N = g.N;
+    const Group* ref = main[{g.cone_diameter, g.N}];
+    if (ref != &g)
+      for (const auto& [k, v] : g.values) {
+        const auto it = ref->values.find(k);
+        if (it == ref->values.end() || it->second != v)
+          e.variant += (e.variant.empty() ? "" : ", ") + k + " = " + v;
+      }
     for (const auto& m : members) {
       e.members.push_back(m.dir);
       e.status.push_back(m.status);
-      e.stage_ends.push_back(StageEnds(m.run));
+      e.stage_ends.push_back(FirstCycleEnds(m.run, true));
     }
     // the ROM-DEM comparison's quantities and the paper table's (in the table's order)
     for (const calibration::Observable& ob : calibration::Observables()) {
@@ -183,8 +235,10 @@ std::string EnsembleMarkdown(const std::vector<Ensemble>& ensembles, const std::
   std::ostringstream md;
   md << "<!-- made by: " << command << " -->\n";
   for (const auto& e : ensembles) {
-    md << "\n### N = " << FormatValue(e.N) << ", d_c = " << FormatNumber("%.4g", 1e3 * e.cone_diameter) << " mm: "
-       << e.members.size() << " members, " << e.complete() << " complete\n\n";
+    md << "\n### N = " << FormatValue(e.N) << ", d_c = " << FormatNumber("%.4g", 1e3 * e.cone_diameter) << " mm"
+       << (e.variant.empty() ? "" : ", " + e.variant) << ": " << e.members.size()
+       << (e.members.size() == 1 ? " member, " : " members, ") << e.complete()
+       << " complete\n\n";
     md << "| member | status | stage ends |\n|---|---|---|\n";
     for (size_t k = 0; k < e.members.size(); ++k)
       md << "| " << e.members[k] << " | " << e.status[k] << " | " << e.stage_ends[k] << " |\n";
@@ -202,62 +256,57 @@ std::string EnsembleMarkdown(const std::vector<Ensemble>& ensembles, const std::
   return md.str();
 }
 
-std::vector<OutputFile> EnsembleCurveData(const std::vector<Ensemble>& ensembles) {
-  std::vector<OutputFile> out;
-  for (const auto& e : ensembles)
-    for (const auto& f : kStageForces) {
-      const auto curves = MemberCurves(e, f);
+EnsembleCurves EnsembleCurveFigures(const std::vector<Ensemble>& ensembles) {
+  EnsembleCurves out;
+  for (const auto& e : ensembles) {
+    const auto members = ReadMemberCurves(e);
+    for (size_t k = 0; k < std::size(kStageForces); ++k) {
+      const StageForce& f = kStageForces[k];
       const Curve* grid = nullptr;  // the longest member curve's times
-      for (const auto& [name, c] : curves)
-        if (!grid || c.size() > grid->size()) grid = &c;
-      if (!grid || grid->empty()) continue;
+      size_t with_data = 0;
+      for (const auto& m : members) {
+        with_data += !m.curves[k].empty();
+        if (!grid || m.curves[k].size() > grid->size()) grid = &m.curves[k];
+      }
+      if (with_data == 0) continue;
+      const std::string stem = CurveFileStem(e, f), csv_name = stem + ".csv";
       std::ostringstream csv;
       csv << "t_s";
-      for (const auto& [name, c] : curves) csv << "," << name << "_N";
+      for (const auto& m : members) csv << "," << m.name << "_N";
       csv << ",mean_N,mean_minus_sd_N,mean_plus_sd_N,members_in_stage\n";
       for (const auto& [t, unused] : *grid) {
         std::vector<double> v;
         csv << FormatNumber("%.6g", t);
-        for (const auto& [name, c] : curves) {
-          const double x = At(c, t);
+        for (const auto& m : members) {
+          const double x = At(m.curves[k], t);
           csv << "," << (std::isfinite(x) ? FormatNumber("%.6g", x) : "");
           if (std::isfinite(x)) v.push_back(x);
         }
-        const double m = v.empty() ? kNaN : gsl_stats_mean(v.data(), 1, v.size());
-        const double sd = v.size() > 1 ? gsl_stats_sd_m(v.data(), 1, v.size(), m) : 0.0;
+        const double mean = v.empty() ? kNaN : gsl_stats_mean(v.data(), 1, v.size());
+        const double sd = v.size() > 1 ? gsl_stats_sd_m(v.data(), 1, v.size(), mean) : 0.0;
         auto cell = [](double x) { return std::isfinite(x) ? FormatNumber("%.6g", x) : std::string(); };
-        csv << "," << cell(m) << "," << cell(m - sd) << "," << cell(m + sd) << "," << v.size() << "\n";
+        csv << "," << cell(mean) << "," << cell(mean - sd) << "," << cell(mean + sd) << "," << v.size() << "\n";
       }
-      out.push_back({CurveFileStem(e, f) + ".csv", csv.str()});
-    }
-  return out;
-}
+      out.data.push_back({csv_name, csv.str()});
 
-std::vector<PlotSpec> EnsembleFigures(const std::vector<Ensemble>& ensembles) {
-  std::vector<PlotSpec> specs;
-  for (const auto& e : ensembles)
-    for (const auto& f : kStageForces) {
-      const auto curves = MemberCurves(e, f);
-      size_t with_data = 0;
-      for (const auto& [name, c] : curves) with_data += !c.empty();
-      if (with_data == 0) continue;
-      const std::string stem = CurveFileStem(e, f), csv = stem + ".csv";
-      const int n = int(curves.size());
+      const int n = int(members.size());
       PlotSpec p;
       p.name = stem;
       p.title = std::string(f.label) + " in " + f.stage + ", N = " + FormatValue(e.N) + ", d_c " +
-                FormatNumber("%.4g", 1e3 * e.cone_diameter) + " mm: " + std::to_string(with_data) + " packings";
+                FormatNumber("%.4g", 1e3 * e.cone_diameter) + " mm" + (e.variant.empty() ? "" : ", " + e.variant) +
+                ": " + std::to_string(with_data) + " packings";
       p.xlabel = std::string("time since ") + f.stage + " began [s]";
       p.ylabel = std::string(f.label) + " [N]";
       // columns: t, the members, mean, mean - SD, mean + SD (filledcurves takes x:y1:y2)
-      p.series.push_back({"mean +- SD", csv, "1:" + std::to_string(n + 3) + ":" + std::to_string(n + 4),
+      p.series.push_back({"mean +- SD", csv_name, "1:" + std::to_string(n + 3) + ":" + std::to_string(n + 4),
                           "filledcurves fs transparent solid 0.25 noborder", ""});
-      for (int k = 0; k < n; ++k)
-        p.series.push_back({curves[size_t(k)].first, csv, "1:" + std::to_string(k + 2), "lines", ""});
-      p.series.push_back({"mean", csv, "1:" + std::to_string(n + 2), "lines lc rgb 'black' dt 2", ""});
-      specs.push_back(std::move(p));
+      for (int j = 0; j < n; ++j)
+        p.series.push_back({members[size_t(j)].name, csv_name, "1:" + std::to_string(j + 2), "lines", ""});
+      p.series.push_back({"mean", csv_name, "1:" + std::to_string(n + 2), "lines lc rgb 'black' dt 2", ""});
+      out.figures.push_back(std::move(p));
     }
-  return specs;
+  }
+  return out;
 }
 
 json EnsembleJson(const std::vector<Ensemble>& ensembles) {
@@ -278,6 +327,7 @@ json EnsembleJson(const std::vector<Ensemble>& ensembles) {
     }
     arr.push_back({{"N", e.N},
                    {"cone_diameter", e.cone_diameter},
+                   {"variant", e.variant},
                    {"members", e.members},
                    {"status", e.status},
                    {"stage_ends", e.stage_ends},

@@ -36,6 +36,10 @@ struct EnsembleQuantity {
 struct Ensemble {
   double N = 1.0;                      ///< [-] gravity multiple
   double cone_diameter = 0.0;          ///< [m] probe.cone_diameter
+  /// "" for the ensemble (the largest group at its gravity and diameter; of equal ones, the one whose
+  /// first folder was given first), else the scene values in
+  /// which this group of members differs from it, e.g. "probe.cone_motion = translate"
+  std::string variant;
   std::vector<std::string> members;    ///< result folders
   std::vector<std::string> status;     ///< each member's summary status ("ok", ...)
   std::vector<std::string> stage_ends; ///< each member's stage ends, e.g. "SE:C1 TPO:C4 TAE:C5 ..."
@@ -44,8 +48,9 @@ struct Ensemble {
 };
 
 /// Reads the result folders (each with summary.json and the resolved scene.toml), groups them by
-/// gravity.N and probe.cone_diameter and computes each ensemble's statistics. `published`: the
-/// dataset the means are set against (nullptr: none). Ensembles in order of diameter, then gravity.
+/// gravity.N, probe.cone_diameter and every other scene value but dem.seed (and the output-only
+/// dem.threads, checkpoint_every, vtk_every, record_every) and computes each group's statistics. `published`: the
+/// dataset the means are set against (nullptr: none). Ensembles in order of diameter, then gravity, then their values.
 /// InputError naming the folder for a missing or malformed result.
 std::vector<Ensemble> SummariseEnsembles(const std::vector<std::string>& dirs, const Dataset* published);
 
@@ -53,14 +58,18 @@ std::vector<Ensemble> SummariseEnsembles(const std::vector<std::string>& dirs, c
 /// quantity with the mean, SD, 95 % CI, half-width / mean, the Table 2-scaled mean and the study's.
 std::string EnsembleMarkdown(const std::vector<Ensemble>& ensembles, const std::string& command);
 
-/// The force-time curves of each stage overlaid across an ensemble's members (their timeseries.csv)
-/// with the ensemble's band: per ensemble and stage, the stage's controlling force (SE F_S,r, TPO
-/// Q_T and F_x, TAE F_Tcyl,r, SC F_S,r, SR Q_S, TAC F_Tcyl,r) against the time since the stage began,
-/// each member's curve and, on a common grid (the first member's times), the mean and mean +- SD of
-/// the members still in the stage. Data files ens_<N>_<d_c mm>_<stage>_<force>.csv and their figures.
-/// Members without a time series are left out of the curves.
-std::vector<OutputFile> EnsembleCurveData(const std::vector<Ensemble>& ensembles);
-std::vector<PlotSpec> EnsembleFigures(const std::vector<Ensemble>& ensembles);
+/// The force-time curves of each stage overlaid across an ensemble's members (their timeseries.csv,
+/// each read once) with the ensemble's band: per ensemble and stage, the stage's controlling force
+/// (SE F_S,r, TPO Q_T and F_x, TAE F_Tcyl,r, SC F_S,r, SR Q_S, TAC F_Tcyl,r) against the time since
+/// the stage began, each member's curve and, on a common grid (the times of the member longest in
+/// the stage), the mean and mean +- SD of the members still in the stage. Data files
+/// ens_N<N>_d<d_c mm>_<stage>_<force>.csv and their figures. Members without a time series are left
+/// out of the curves.
+struct EnsembleCurves {
+  std::vector<OutputFile> data;
+  std::vector<PlotSpec> figures;
+};
+EnsembleCurves EnsembleCurveFigures(const std::vector<Ensemble>& ensembles);
 
 /// The same as JSON: {"ensembles": [{"N", "cone_diameter", "members", "status", "quantities": {name:
 /// {"unit", "n", "mean", "sd", "ci95_half", "scaled_mean", "values", "published"}}}]} (NaN as null).

@@ -43,14 +43,6 @@ std::string Cell(const Observable& q, const RunSummary& r) {
 
 std::string Percent(double e) { return std::isnan(e) ? "-" : FormatNumber("%.1f %%", 100.0 * e); }
 
-// the first cycle's stage end criteria in order, e.g. "C1 C4 C6 C7 anchor_slip"
-std::string Ends(const RunSummary& r) {
-  std::string e;
-  for (const auto& s : r.stages)
-    if (s.cycle == 1) e += (e.empty() ? "" : " ") + std::string(StageEndName(s.end));
-  return e;
-}
-
 // a run whose numbers stand for its settings: it has every quantity of the set and did not stop on
 // a numerical failure (a physical end such as anchor_slip, or a bed just off its porosity target,
 // still counts)
@@ -161,7 +153,7 @@ EnginePoint MakeEnginePoint(std::string label, const std::string& engine, double
   p.engine = engine;
   p.time_s = time_s;
   p.status = RunStatusName(run.status);
-  p.ends = Ends(run);
+  p.ends = FirstCycleEnds(run, false);
   for (const Observable* q : WorkPrecisionQuantities()) {
     const auto v = q->Value(run), r = q->Value(ref);
     double e = NAN;
@@ -197,7 +189,7 @@ WorkPrecision WorkPrecisionAcrossEngines(const std::string& reference, const std
   const RunSummary ref = DemRunSummary(ReadDemSummary(reference, "--reference"), reference + " DEM summary");
   if (!calibration::ObservableNamed("F_Tcyl_r_target").Value(ref))
     throw InputError("--reference " + reference + ": the reference run must have reached TAE (status " + std::string(RunStatusName(ref.status)) +
-                     ", stages " + Ends(ref) + ")");
+                     ", stages " + FirstCycleEnds(ref, false) + ")");
   WorkPrecision wp;
   for (const auto& dir : dem_dirs) {
     const json dem = ReadDemSummary(dir, "--against-dem");

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -63,13 +64,40 @@ TEST(DemEnsemble, GroupsByGravityAndMatchesTheMembersSummaries) {
   EXPECT_EQ(j["ensembles"][1]["quantities"]["F_S_r_target"]["n"], 3);
 }
 
+// members that differ in more than the seed are not one ensemble: the reference's 1 g checks (the
+// translating cone; the peak test to ER_S 0.25 without the steadiness test) are groups of their own,
+// each named by its values that differ from the first one given
+TEST(DemEnsemble, MembersOfOtherSettingsAreVariantsNamedByTheirValues) {
+  const std::vector<std::string> dirs = {Data("reference/N1/peak0.25_s1"), Data("reference/N1/translate_s1")};
+  const auto ens = SummariseEnsembles(dirs, nullptr);
+  ASSERT_EQ(ens.size(), 2u);
+  int variants = 0;
+  for (const auto& e : ens) {
+    ASSERT_EQ(e.members.size(), 1u);
+    if (e.members[0] == dirs[0]) {
+      EXPECT_EQ(e.variant, "");
+      continue;
+    }
+    ++variants;
+    // the translate member also ran its peak test to 0.25 (the default then): only the motion differs
+    EXPECT_EQ(e.variant, "probe.cone_motion = translate") << e.variant;
+  }
+  EXPECT_EQ(variants, 1);
+  EXPECT_NE(EnsembleMarkdown(ens, "test").find("### N = 1, d_c = 35.6 mm, probe.cone_motion = translate: 1 member, 1 complete"),
+            std::string::npos);
+  const EnsembleCurves curves = EnsembleCurveFigures(ens);
+  std::set<std::string> names;
+  for (const auto& f : curves.data) EXPECT_TRUE(names.insert(f.name).second) << f.name;  // no file written twice
+}
+
 // The stage curves: one file per ensemble and stage force; each member's column is its own time
 // series (the stage's time from its start), the mean is the members' mean at each grid time.
 TEST(DemEnsemble, StageCurvesOverlayTheMembersWithTheirMean) {
   const std::vector<std::string> dirs = {Data("N15"), Data("seeds/N15_s2"), Data("seeds/N15_s3")};
   const auto ens = SummariseEnsembles(dirs, nullptr);
-  const auto files = EnsembleCurveData(ens);
-  const auto figs = EnsembleFigures(ens);
+  const EnsembleCurves curves = EnsembleCurveFigures(ens);
+  const auto& files = curves.data;
+  const auto& figs = curves.figures;
   ASSERT_EQ(files.size(), 7u);  // SE F_S,r, TPO Q_T and F_x, TAE, SC, SR, TAC
   EXPECT_EQ(figs.size(), files.size());
   const auto& se = files[0];
