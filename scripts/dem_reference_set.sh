@@ -4,6 +4,7 @@
 #   bash scripts/dem_reference_set.sh               # every member not yet in data/dem/reference/
 #   bash scripts/dem_reference_set.sh N1/s1 N15/s2  # these members (a finished one is run again)
 #   bash scripts/dem_reference_set.sh --list        # the members, in schedule order, and their state
+#                                                   # (a running member's latest status: <run>/progress.txt)
 # A member runs in out/reference_runs/<tag>/ and, once finished, moves whole to
 # data/dem/reference/<tag>/: summary.json, timeseries.csv, peak_test.csv, bed_report.json,
 # stress_profile.csv, scene.toml, provenance.json (command, commit, the binary's SHA-256, wall time
@@ -69,6 +70,7 @@ list() {
   for t in "${ORDER[@]}"; do
     local state="to run"
     [ -d "$WORK/$t" ] && state="started ($(ls "$WORK/$t" | grep -c checkpoint || true) checkpoint files)"
+    [ -f "$WORK/$t/progress.txt" ] && state="$state, at:$(cut -c9-70 "$WORK/$t/progress.txt")"
     [ -f "$DATA/$t/summary.json" ] && state="done: $(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" "$DATA/$t/summary.json")"
     printf '%-16s %-24s %s\n' "$t" "$state" "${ARGS[$t]}"
   done
@@ -85,7 +87,9 @@ run() {
   commit=$(git rev-parse HEAD 2>/dev/null || echo unknown)
   [ -z "$(git status --porcelain -- src dem_reference scenes 2>/dev/null)" ] || commit="$commit+uncommitted"
   t0=$(date +%s%N)
-  OMP_WAIT_POLICY=passive $cmd > "$tmp/stdout.txt" 2>> >(tr '\r' '\n' | grep --line-buffered -v '^  cycle:' >> "$tmp/stderr.txt") || rc=$?
+  # the cycle's status lines go to progress.txt (the latest one only), everything else to stderr.txt
+  OMP_WAIT_POLICY=passive $cmd > "$tmp/stdout.txt" 2>> >(tr '\r' '\n' | awk -v p="$tmp/progress.txt" \
+    '/^  cycle:/ { print > p; close(p); next } { print; fflush() }' >> "$tmp/stderr.txt") || rc=$?
   local wall
   wall=$(awk -v a="$t0" -v b="$(date +%s%N)" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')
   # every session's command and wall time, in order
