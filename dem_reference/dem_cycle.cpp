@@ -282,8 +282,9 @@ namespace {
 class PeakDriver : public ProbeDriver {
  public:
   PeakDriver(const ProbeDimensions& d, const ProbePose& pose, double velocity, const PeakCriterion& crit,
-             double filter_time, double t0)
-      : probe_(d, pose, Rates(velocity), t0), R_S_(d.shaft_radius), ER_max_(crit.ER_max), tau_(filter_time), curve_(crit) {
+             double filter_time, double t0, const std::function<bool(double, double)>& poll)
+      : probe_(d, pose, Rates(velocity), t0), R_S_(d.shaft_radius), ER_max_(crit.ER_max), tau_(filter_time), curve_(crit),
+        poll_(poll) {
     slot_ = probe_.Slot(ProbePartKind::Shaft);
   }
   const std::vector<ProbePart>& PartsAt(double t) override { return probe_.PartsAt(t); }
@@ -301,10 +302,15 @@ class PeakDriver : public ProbeDriver {
       steady_ = curve_.Add(ER, F_);
       out.F_peak = curve_.largest(), out.ER_at_peak = curve_.ER_at_largest(), out.last_rise = curve_.last_rise();
       if (steady_) return false;
+      if (poll_ && steps_ % 2000 == 0 && !poll_(ER, F_)) {
+        interrupted_ = true;
+        return false;
+      }
     }
     return ER < ER_max_;
   }
   bool steady() const { return steady_; }
+  bool interrupted() const { return interrupted_; }
   ShaftPeakTest out;
 
  private:
@@ -316,7 +322,8 @@ class PeakDriver : public ProbeDriver {
   ProbeController probe_;
   double R_S_, ER_max_, tau_, F_ = 0.0;
   PeakCurve curve_;
-  bool started_ = false, steady_ = false;
+  std::function<bool(double, double)> poll_;
+  bool started_ = false, steady_ = false, interrupted_ = false;
   long steps_ = 0;
   int slot_ = -1;
 };
@@ -361,8 +368,8 @@ bool PeakCurve::Add(double ER, double F) {
 
 ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorkspace& ws, const ProbeDimensions& d,
                                const ProbePose& pose, double velocity, const PeakCriterion& criterion,
-                               double filter_time, int threads) {
-  PeakDriver drv(d, pose, velocity, criterion, filter_time, state.time);
+                               double filter_time, int threads, const std::function<bool(double, double)>& poll) {
+  PeakDriver drv(d, pose, velocity, criterion, filter_time, state.time, poll);
   DemRunOptions o;
   o.threads = threads;
   o.probe = &drv;
@@ -375,6 +382,7 @@ ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorksp
   // test ends there and the peak is the largest force before (reported as "overlap_limit")
   if (r.status == DemStatus::kExcessiveOverlap && drv.out.F_peak > 0.0) drv.out.status = "overlap_limit";
   else if (r.status != DemStatus::kOk && r.status != DemStatus::kStoppedByObserver) drv.out.status = r.BriefReport();
+  else if (drv.interrupted()) drv.out.status = "interrupted";
   else if (!drv.steady() && criterion.rise > 0.0) drv.out.status = "not_steady";
   drv.out.ER_end = drv.out.ER.empty() ? 0.0 : drv.out.ER.back();
   return drv.out;

@@ -165,15 +165,18 @@ struct ShaftPeakTest {
   double last_rise = 0.0;
   /// "ok" (steady before ER_max), "not_steady" (reached ER_max still rising: the peak is the largest
   /// force to there), "overlap_limit" (grains reached the engine's overlap limit first: the peak is
-  /// the largest force before), or the engine's reason for stopping
+  /// the largest force before), "interrupted" (poll said stop), or the engine's reason for stopping
   std::string status = "ok";
   std::int64_t steps = 0;
 };
 
 /// Runs the peak test on `state` (pass a copy: the test's expansion is not part of the cycle).
+/// `poll`, when given, is called every 2000 steps with the ER_S and filtered F_S,r [N] reached; false
+/// stops the test (status "interrupted").
 ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorkspace& ws, const ProbeDimensions& d,
                                const ProbePose& pose, double velocity, const PeakCriterion& criterion,
-                               double filter_time, int threads);
+                               double filter_time, int threads,
+                               const std::function<bool(double ER, double F)>& poll = {});
 
 /// Wished-in-place probe: the grains overlapping the closed probe at `pose` are removed and the bed
 /// settles around the fixed probe until E_kin / (M |g| d_mean) < ke_ratio_stop (or max_steps).

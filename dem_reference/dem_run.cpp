@@ -752,8 +752,14 @@ bool CycleStage(Context& c) {
   crit.ER_max = sc.dem.peak_expansion;
   crit.window = sc.dem.peak_steady_window;
   crit.rise = sc.dem.peak_steady_rise;
+  auto peak_t0 = std::chrono::steady_clock::now();
   res.peak = RunShaftPeakTest(model, copy, ws, c.dims, c.pose, sc.cycle.peak_velocity, crit, sc.dem.load_filter_time,
-                              res.threads);
+                              res.threads, [&](double ER, double F) {
+                                c.Report(DemProgress::Kind::kStatus, DemStage::kCycle,
+                                         Printf("  cycle: peak test  ER_S %.3f  F_S,r %.4g N  %.0f s", ER, F, Since(peak_t0)));
+                                return !c.Stop();
+                              });
+  c.Report(DemProgress::Kind::kStatusEnd, DemStage::kCycle, "");
   res.peak_ran = true;
   const ShaftPeakTest& peak = res.peak;
   c.probe_steps += peak.steps;
@@ -761,6 +767,12 @@ bool CycleStage(Context& c) {
                               {"velocity", sc.cycle.peak_velocity}, {"ER_end", sc.dem.peak_expansion},
                               {"steady_window", crit.window}, {"steady_rise", crit.rise}, {"last_rise", peak.last_rise},
                               {"steps", peak.steps}, {"status", peak.status}, {"ER_reached", peak.ER_end}};
+  if (peak.status == "interrupted") {
+    c.status = RunStatus::Interrupted;
+    res.json["message"] = "interrupted (SIGINT/SIGTERM) in the constant-velocity peak test (not checkpointed: the next "
+                          "run starts it again)";
+    return false;
+  }
   if (!PeakOk(peak.status) && !PeakOverlapLimited(peak.status)) {
     c.status = RunStatus::DemFailure;
     res.json["message"] = "constant-velocity shaft expansion stopped: " + peak.status;

@@ -36,9 +36,13 @@ probe_scaled() {
 import sys; k = float(sys.argv[1])
 print('--set probe.cone_diameter=%.6g --set probe.shaft_diameter=%.6g' % (0.0356 * k, 0.0374 * k))" "$1"
 }
-# the ensembles: four packings at 1/6, 1 and 15 g, two at 1/3 and 5 g (the ROM's held-out gravities)
+# the ensembles: four packings at 1/6, 1 and 15 g, two at 1/3 and 5 g (the ROM's held-out gravities);
+# the far-field freezing check early (two packings at 1 g, against the ensemble's): adopted, it makes
+# every later member cheaper
+freeze() { add "N1/freeze50_s$1" "--set gravity.N=1 --set dem.seed=$1 --set dem.freeze_distance=0.05"; }
 for s in 1 2 3 4; do
   for n in N1 N15 N1_6; do add "$n/s$s" "--set gravity.N=$(gravity_of $n) --set dem.seed=$s"; done
+  [ $s -le 2 ] && freeze $s
 done
 for s in 1 2; do
   for n in N1_3 N5; do add "$n/s$s" "--set gravity.N=$(gravity_of $n) --set dem.seed=$s"; done
@@ -56,7 +60,7 @@ done
 # than 50 mm from the probe and at rest frozen), a 0.5 m chamber (the same zones, the coarsest out to
 # 250 mm), the study's installation (the 0.4 m/s IP instead of wished in place)
 for s in 1 2 3 4; do
-  add "N1/freeze50_s$s" "--set gravity.N=1 --set dem.seed=$s --set dem.freeze_distance=0.05"
+  [ $s -gt 2 ] && freeze $s
   add "N1/wide0.5_s$s" "--set gravity.N=1 --set dem.seed=$s --set chamber.diameter=0.5 --set dem.zone_radii=[0.18,0.28,0.4,0.54,1.0]"
 done
 for s in 1 2; do add "N1/ip_s$s" "--set gravity.N=1 --set dem.seed=$s --set ip.install=ip"; done

@@ -277,7 +277,8 @@ TEST_F(DemCycleCheckpointTest, APeriodicCheckpointContinuesOverTwoInterruptions)
   const fs::path se = dir_ / "periodic" / "se.bed";
   int chunks = 0;
   o.progress = [&](const DemProgress& p) {
-    if (p.kind == DemProgress::Kind::kStatus && p.stage == DemStage::kCycle && chunks++ == 0) {
+    if (p.kind == DemProgress::Kind::kStatus && p.stage == DemStage::kCycle &&
+        p.text.find("peak test") == std::string::npos && chunks++ == 0) {
       ASSERT_NE(p.text.find("cycle: SE"), std::string::npos) << p.text;
       fs::copy_file(o.cycle_checkpoint_file, se);  // the checkpoint of the first chunk
     }
@@ -297,6 +298,22 @@ TEST_F(DemCycleCheckpointTest, APeriodicCheckpointContinuesOverTwoInterruptions)
   third.resume = true;
   DemRunResult resumed = RunDemStages(cycle_scene_, cycle_setup_, third);
   ExpectSameCycle(full, resumed);
+}
+
+// a stop asked in the constant-velocity peak test ends the run there (it is short and not
+// checkpointed: the next run starts it again), reported as interrupted
+TEST_F(DemCycleCheckpointTest, StoppedInThePeakTestEndsTheRunInterrupted) {
+  Uninterrupted(*this);  // the caches
+  DemRunnerOptions o = Options("peak");
+  int chunks = 0;
+  StopIn(o, "peak test", chunks);
+  DemRunResult r = RunDemStages(cycle_scene_, cycle_setup_, o);
+  EXPECT_EQ(chunks, 1);
+  ASSERT_EQ(r.status, RunStatus::Interrupted) << r.json.dump(1);
+  EXPECT_NE(r.json["message"].get<std::string>().find("in the constant-velocity peak test"), std::string::npos);
+  EXPECT_EQ(r.peak.status, "interrupted");
+  EXPECT_TRUE(r.summary.stages.empty());
+  EXPECT_FALSE(fs::exists(o.cycle_checkpoint_file));
 }
 
 TEST_F(DemCycleCheckpointTest, RefusesACheckpointOfOtherInputsOrStagesAndACorruptOne) {
