@@ -360,6 +360,12 @@ std::string ParametersToml(const CalibrationSpec& spec, const CalibrationResult&
     out << name << " = " << FormatValue(p.value) << "  # [" << p.unit << "] search range " << FormatValue(p.lower)
         << " .. " << FormatValue(p.upper) << (p.identifiable ? "" : " (poorly determined)") << "\n";
   }
+  // what the values were fitted to: reports mark these quantities at these gravities as fitted
+  std::string targets, gravities;
+  for (const auto& t : spec.targets) targets += (targets.empty() ? "" : ", ") + t.quantity;
+  for (double N : spec.gravities) gravities += (gravities.empty() ? "" : ", ") + FormatValue(N);
+  out << "\n[calibration]\nspec = \"" << spec.path << "\"\ntargets = \"" << targets << "\"\ngravities = \"" << gravities
+      << "\"  # [-] N\n";
   return out.str();
 }
 

@@ -88,6 +88,17 @@ ParamDef RealList(std::string key, std::string unit, std::string def, double lo,
   p.list = acc;
   return p;
 }
+ParamDef Text(std::string key, std::string doc, std::string* (*acc)(Scene&)) {
+  ParamDef p{};
+  p.key = std::move(key);
+  p.kind = ParamKind::Text;
+  p.unit = "-";
+  p.to_si = 1.0;
+  p.default_value = kNone;
+  p.doc = std::move(doc);
+  p.text = acc;
+  return p;
+}
 ParamDef WithUnit(ParamDef p, std::string unit) {
   p.unit = std::move(unit);
   return p;
@@ -100,14 +111,7 @@ ParamDef InGroup(ParamDef p, std::string group) {
 std::vector<ParamDef> BuildTable() {
   std::vector<std::string> bodies;
   for (const auto& [name, g] : KnownBodies()) bodies.push_back(name);
-  ParamDef title{};
-  title.key = "title";
-  title.kind = ParamKind::Text;
-  title.unit = "-";
-  title.to_si = 1.0;
-  title.default_value = kNone;
-  title.doc = "free-text description of the scene";
-  title.text = TEXT(title);
+  const ParamDef title = Text("title", "free-text description of the scene", TEXT(title));
 
   return {
       title,
@@ -378,6 +382,13 @@ std::vector<ParamDef> BuildTable() {
            "element test: amplitude of the small-strain probes that give G0, K and nu", REAL(soil_test.probe_strain)),
       Real("soil_test.max_overlap", "-", 1.0, 0.15, 0.0, true, 0.5, false,
            "element test: the run stops when a grain's overlap / radius exceeds this", REAL(soil_test.max_overlap)),
+      // where a parameter file's values came from (burrow calibrate writes them; no run reads them)
+      Text("calibration.spec", "the calibration file that fitted these values (empty: not fitted)",
+           TEXT(calibration.spec)),
+      Text("calibration.targets", "the calibration's target quantities, comma-separated (reports mark them fitted)",
+           TEXT(calibration.targets)),
+      Text("calibration.gravities", "the gravities N at which the calibration fitted its targets, comma-separated "
+           "(\"1/6, 15\")", TEXT(calibration.gravities)),
   };
 }
 

@@ -153,6 +153,15 @@ struct SoilTestSpec {
   double max_overlap = {};       ///< [-] overlap / radius limit of the test
 };
 
+/// Where a parameter file's values came from, written into it by burrow calibrate (empty: the
+/// values were not fitted by a calibration). Changes no run; reports say which of their comparisons
+/// were the calibration's own targets (fitted, in-sample) and which were not (predicted).
+struct CalibrationRecord {
+  std::string spec;               ///< the calibration file
+  std::string targets;            ///< its target quantities, comma-separated
+  std::string gravities;          ///< the gravities N it fitted them at, comma-separated ("1/6, 15")
+};
+
 struct Scene {
   std::string title;  ///< free text
   Gravity gravity;      ///< resolved from gravity.N, gravity.g or gravity.body
@@ -164,6 +173,7 @@ struct Scene {
   RomSpec rom;
   DemSceneSpec dem;
   SoilTestSpec soil_test;
+  CalibrationRecord calibration;
 };
 
 /// Where a resolved value came from, for the "resolved inputs" listing.

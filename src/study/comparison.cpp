@@ -8,7 +8,9 @@
 
 #include "calibration/quantities.h"
 #include "common/error.h"
+#include "common/gravity.h"
 #include "common/output.h"
+#include "common/text.h"
 
 namespace burrow::study {
 namespace {
@@ -209,7 +211,33 @@ std::vector<ComparisonRow> SpreadRows(const Dataset& ds, const std::vector<Paper
   return rows;
 }
 
-std::vector<ComparisonRow> BuildRows(const Dataset& ds, const std::vector<PaperLevel>& levels, double tolerance) {
+bool FitRecord::Fitted(const std::string& quantity, const json& N) const {
+  if (std::find(targets.begin(), targets.end(), quantity) == targets.end()) return false;
+  if (quantity.rfind("spread_", 0) == 0) return true;
+  auto fitted_at = [&](double n) {
+    for (double g : gravities)
+      if (std::abs(g - n) <= 1e-9 * std::max(1.0, std::abs(n))) return true;
+    return false;
+  };
+  if (N.is_number()) return fitted_at(N.get<double>());
+  if (N.is_array())
+    for (const auto& n : N)
+      if (n.is_number() && fitted_at(n.get<double>())) return true;
+  return false;
+}
+
+FitRecord FitRecordOf(const CalibrationRecord& c) {
+  FitRecord f;
+  f.known = !Trim(c.spec).empty();
+  for (const auto& t : Split(c.targets, ','))
+    if (!Trim(t).empty()) f.targets.push_back(Trim(t));
+  for (const auto& g : Split(c.gravities, ','))
+    if (!Trim(g).empty()) f.gravities.push_back(ParseGravity(Trim(g), "calibration.gravities").N);
+  return f;
+}
+
+std::vector<ComparisonRow> BuildRows(const Dataset& ds, const std::vector<PaperLevel>& levels, double tolerance,
+                                     const FitRecord& fit) {
   std::vector<ComparisonRow> rows;
   for (const Observable* q : calibration::ObservablesFor(calibration::kUsePaper)) {
     for (const auto& L : levels) {
@@ -227,6 +255,9 @@ std::vector<ComparisonRow> BuildRows(const Dataset& ds, const std::vector<PaperL
   }
   auto spreads = SpreadRows(ds, levels, tolerance);
   rows.insert(rows.end(), spreads.begin(), spreads.end());
+  if (fit.known)
+    for (auto& r : rows)
+      if (r.kind != "none") r.role = fit.Fitted(r.quantity, r.N) ? "fitted" : "predicted";
   return rows;
 }
 
@@ -245,6 +276,7 @@ json RowJson(const ComparisonRow& r) {
             {"rel_error", num(r.rel_error)},
             {"signed_error", num(r.signed_error)},
             {"within", r.within ? json(*r.within) : json(nullptr)},
+            {"role", r.role.empty() ? json(nullptr) : json(r.role)},
             {"primary", r.primary},
             {"source", r.source}};
   if (!r.note.empty()) j["note"] = r.note;
@@ -256,23 +288,23 @@ std::vector<TableCell> TableCells(const std::vector<ComparisonRow>& rows, bool p
   for (const auto& r : rows)
     if (r.primary == primary)
       cells.push_back({r.quantity, r.unit, r.N_text, r.published_text.empty() ? "-" : r.published_text, ModelText(r),
-                       ErrorText(r), WithinText(r)});
+                       ErrorText(r), WithinText(r), r.role});
   return cells;
 }
 
 std::string TextTable(const std::vector<TableCell>& cells) {
   std::ostringstream t;
   char line[512];
-  std::snprintf(line, sizeof line, "%-21s %-5s %-4s %-14s %-11s %-16s %s\n", "quantity", "unit", "N", "published",
-                "model", "rel. error", "within");
+  std::snprintf(line, sizeof line, "%-21s %-5s %-4s %-14s %-11s %-16s %-6s %s\n", "quantity", "unit", "N", "published",
+                "model", "rel. error", "within", "fit");
   t << line;
   std::string last;
   for (const auto& c : cells) {
     if (!last.empty() && c.quantity != last) t << '\n';
     last = c.quantity;
-    std::snprintf(line, sizeof line, "%-21s %-5s %-4s %-14s %-11s %-16s %s\n", c.quantity.c_str(),
+    std::snprintf(line, sizeof line, "%-21s %-5s %-4s %-14s %-11s %-16s %-6s %s\n", c.quantity.c_str(),
                   c.unit.empty() ? "" : c.unit.c_str(), c.N.c_str(), c.published.c_str(), c.model.c_str(),
-                  c.error.c_str(), c.within.c_str());
+                  c.error.c_str(), c.within.c_str(), c.role.c_str());
     t << line;
   }
   return t.str();
@@ -280,10 +312,10 @@ std::string TextTable(const std::vector<TableCell>& cells) {
 
 std::string MarkdownTable(const std::vector<TableCell>& cells) {
   std::ostringstream t;
-  t << "| quantity | unit | N | published | model | rel. error | within |\n|---|---|---|---|---|---|---|\n";
+  t << "| quantity | unit | N | published | model | rel. error | within | fit |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cells)
     t << "| `" << c.quantity << "` | " << c.unit << " | " << c.N << " | " << c.published << " | " << c.model << " | "
-      << c.error << " | " << c.within << " |\n";
+      << c.error << " | " << c.within << " | " << c.role << " |\n";
   return t.str();
 }
 

@@ -13,6 +13,7 @@
 
 #include "common/dataset.h"
 #include "common/scaling.h"
+#include "common/scene.h"
 #include "study/paper_level.h"
 
 namespace burrow::study {
@@ -38,6 +39,10 @@ struct ComparisonRow {
   double rel_error = kNone;     ///< [-] |model - reference| / |reference|; 0/1 for categories
   double signed_error = kNone;  ///< [-] (model - reference) / |reference|
   std::optional<bool> within;
+  /// "fitted" (a target of the calibration that made the parameters, at a gravity it fitted:
+  /// in-sample), "predicted" (not fitted), "" (no published statement, or parameters of no recorded
+  /// calibration)
+  std::string role;
   bool primary = true;         ///< shown in the table (the most specific statement of its quantity and N)
   bool is_category = false;    ///< the model result is a label (a stage-ending criterion), not a number
 };
@@ -60,16 +65,29 @@ std::vector<ComparisonRow> SpreadRows(const Dataset& ds, const std::vector<Paper
 /// values at two or more gravities (NaN otherwise); *count: how many.
 double PublishedSpread(const Dataset& ds, const std::string& quantity, Dimension d, int* count);
 
+/// What the parameters were fitted to (the scene's CalibrationRecord): a row is fitted when its
+/// quantity is a target and its gravity (one of its gravities, for a statement across gravities; any,
+/// for a spread) was fitted.
+struct FitRecord {
+  bool known = false;                ///< the parameters name their calibration
+  std::vector<std::string> targets;  ///< quantities
+  std::vector<double> gravities;     ///< [-] N
+  bool Fitted(const std::string& quantity, const nlohmann::json& N) const;
+};
+FitRecord FitRecordOf(const CalibrationRecord& c);
+
 /// Every row: the paper observables in table order, each at every level against each of its
-/// published statements (the most specific one primary), then the spread rows.
-std::vector<ComparisonRow> BuildRows(const Dataset& ds, const std::vector<PaperLevel>& levels, double tolerance);
+/// published statements (the most specific one primary), then the spread rows; each row's role
+/// from `fit`.
+std::vector<ComparisonRow> BuildRows(const Dataset& ds, const std::vector<PaperLevel>& levels, double tolerance,
+                                     const FitRecord& fit = {});
 
 /// A row of summary.json's "comparison" (no NaN: null where a number does not exist).
 nlohmann::json RowJson(const ComparisonRow& row);
 
 /// The table's cells of one row, as printed.
 struct TableCell {
-  std::string quantity, unit, N, published, model, error, within;
+  std::string quantity, unit, N, published, model, error, within, role;
 };
 
 /// The cells of the primary rows (primary = true) or of the further statements (false).

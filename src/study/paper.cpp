@@ -107,6 +107,31 @@ void CollectNonFinite(json& j, const std::string& path, std::vector<std::string>
 /// The calibrated parameter file shipped with the data (installed or the checkout's, common/data_dir.h),
 /// or "" when there is none. Not the working directory's: the defaults do not depend on where the
 /// command is run from.
+// the report's line on what the parameters were fitted to, with how many compared rows of each role
+// are within
+std::string FitText(const PaperResult& res) {
+  if (!res.fit.known)
+    return "fit: the parameters name no calibration, so no row can be told fitted or predicted";
+  int n[2] = {0, 0}, in[2] = {0, 0};
+  for (const auto& r : res.rows)
+    if (r.primary && !r.role.empty()) {
+      const int k = r.role == "fitted" ? 0 : 1;
+      ++n[k];
+      in[k] += r.within.value_or(false);
+    }
+  std::vector<std::string> N;
+  for (double g : res.fit.gravities) {
+    std::string label = FormatNumber("%.4g", g);  // as the levels write it ("1/6") where it is one
+    for (const auto& L : res.levels)
+      if (std::abs(L.N - g) <= 1e-9 * std::max(1.0, g)) label = L.label;
+    N.push_back(label);
+  }
+  return "fit: the parameters were fitted by `" + res.levels.front().loaded.scene.calibration.spec + "` to " +
+         std::to_string(res.fit.targets.size()) + " quantities at N = " + Join(N, ", ") + ": " + std::to_string(n[0]) +
+         " of the table's compared rows are those targets (fitted; " + std::to_string(in[0]) + " within), " +
+         std::to_string(n[1]) + " were not fitted (predicted; " + std::to_string(in[1]) + " within)";
+}
+
 std::string DefaultParamsFile() {
   std::string p = ShippedParamsFile();
   return p.empty() ? p : ShortPath(p);
@@ -229,7 +254,8 @@ PaperResult RunPaper(const PaperOptions& a, const ProgressFn& progress) {
       say(Line("burrow: warning: N = %s: %s%s%s", L.label.c_str(), RunStatusName(r.status), r.message.empty() ? "" : ": ",
                r.message.c_str()));
   }
-  res.rows = BuildRows(ds, levels, a.tolerance);
+  res.fit = FitRecordOf(levels.front().loaded.scene.calibration);
+  res.rows = BuildRows(ds, levels, a.tolerance, res.fit);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& L : levels) res.solver_time_s += L.run.solver.wall_time_s, res.cycles += L.run.cycles_completed;
   res.time_per_cycle_s = res.cycles > 0 ? res.solver_time_s / res.cycles : kNaN;
@@ -331,11 +357,14 @@ std::string PaperReport(const PaperResult& res, const std::vector<std::string>& 
      << "- published values: `" << ds.path << "` (" << ds.citation << ")\n"
      << "- shipped files from: " << DataOriginText(FindData()) << "\n"
      << "- tolerance for `within` on single published numbers: " << FormatValue(100 * a.tolerance)
-     << " %; ranges, bounds and categories must hold exactly\n\n"
+     << " %; ranges, bounds and categories must hold exactly\n"
+     << "- " << FitText(res) << "\n\n"
      << "## Comparison\n\n"
      << "One row per quantity and gravity, with the most specific published statement (value, then range, "
         "category, bound). `rel. error` is (model - published) / published; for a range or bound it is taken "
         "against the nearest admissible number. `model only`: the paper gives no number there.\n\n"
+     << "`fit`: `fitted` rows are the calibration's own targets at gravities it fitted (in-sample residuals, "
+        "not evidence of prediction); `predicted` rows were not fitted.\n\n"
      << MarkdownTable(TableCells(res.rows, true));
   auto secondary = TableCells(res.rows, false);
   if (!secondary.empty())

@@ -181,6 +181,41 @@ TEST(Comparison, BuildRowsMarksTheMostSpecificStatementPrimary) {
       << table;
 }
 
+// each compared row's role from the parameters' calibration record: a target at a fitted gravity
+// is fitted, a target at a held-out gravity or a quantity that was no target is predicted, rows
+// without a published statement have none; without a record no row has one
+TEST(Comparison, RowsAreFittedOrPredictedByTheCalibrationRecord) {
+  const Dataset ds = MakeDataset();
+  std::vector<PaperLevel> levels;
+  for (size_t i = 0; i < kN.size(); ++i) levels.push_back(Level(i));
+  CalibrationRecord rec;
+  rec.spec = "calibration/x.toml";
+  rec.targets = "F_S_r_target, ER_S_after_SE, spread_forces";
+  rec.gravities = "1/6, 15";
+  const study::FitRecord fit = study::FitRecordOf(rec);
+  ASSERT_TRUE(fit.known);
+  ASSERT_EQ(fit.gravities.size(), 2u);
+  EXPECT_NEAR(fit.gravities[0], 1.0 / 6.0, 1e-15);
+  EXPECT_TRUE(fit.Fitted("F_S_r_target", nlohmann::json(1.0 / 6.0)));
+  EXPECT_FALSE(fit.Fitted("F_S_r_target", nlohmann::json(1.0)));                // held out
+  EXPECT_FALSE(fit.Fitted("W_tot", nlohmann::json(15.0)));                      // no target
+  EXPECT_TRUE(fit.Fitted("ER_S_after_SE", nlohmann::json::array({1.0, 15.0})));  // across gravities, one fitted
+  EXPECT_TRUE(fit.Fitted("spread_forces", nlohmann::json::array({1.0})));
+  int fitted = 0, predicted = 0;
+  for (const auto& r : study::BuildRows(ds, levels, 0.25, fit)) {
+    if (r.kind == "none") {
+      EXPECT_EQ(r.role, "") << r.quantity;
+      continue;
+    }
+    EXPECT_EQ(r.role, fit.Fitted(r.quantity, r.N) ? "fitted" : "predicted") << r.quantity << " " << r.N_text;
+    (r.role == "fitted" ? fitted : predicted)++;
+  }
+  EXPECT_GT(fitted, 0);
+  EXPECT_GT(predicted, 0);
+  for (const auto& r : study::BuildRows(ds, levels, 0.25)) EXPECT_EQ(r.role, "");  // no record
+  EXPECT_FALSE(study::FitRecordOf(CalibrationRecord{}).known);
+}
+
 TEST(Comparison, FmtSaysWhatIsNotANumber) {
   EXPECT_EQ(study::Fmt(NAN), "n/a");
   EXPECT_EQ(study::Fmt(INFINITY), "inf");

@@ -57,10 +57,17 @@ TEST(StudyPaper, RowsFollowFromTheLevelsAndTheDataset) {
     ASSERT_NE(o, nullptr) << row.id;
     EXPECT_DOUBLE_EQ(row.reference, o->value);
     EXPECT_NEAR(row.rel_error, std::abs(*row.model - o->value) / std::abs(o->value), 1e-14) << row.id;
-    EXPECT_EQ(*row.within, row.rel_error <= 0.25) << row.id;
+    EXPECT_EQ(*row.within, row.rel_error <= 0.10) << row.id;  // the default tolerance
+    // the shipped parameters were fitted to their targets at all six gravities
+    const auto& targets = res.fit.targets;
+    EXPECT_EQ(row.role, std::find(targets.begin(), targets.end(), row.quantity) != targets.end() ? "fitted" : "predicted")
+        << row.id;
     ++value_rows;
   }
   EXPECT_GE(value_rows, 20);
+  EXPECT_TRUE(res.fit.known);
+  EXPECT_EQ(res.fit.targets.size(), 14u);
+  EXPECT_EQ(res.fit.gravities.size(), 6u);
   // the summary: levels, one comparison object per row, no figures listed before they are made
   const nlohmann::json s = study::PaperSummary(res, {});
   EXPECT_EQ(s["levels"].size(), 6u);
