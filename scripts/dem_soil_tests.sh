@@ -37,6 +37,11 @@ for p in 0.5 1.58 5 15.8 50 158 500; do
     50)
       # similarity: G x 0.05 at 50 / 8 kPa is the same dimensionless test as G x 0.4 at 50 kPa
       add "check/similar_G0.05_p6.25k" "--stage triaxial --set soil_test.pressure=6.25e3 --set dem.stiffness_scale=0.05 --set dem.probe_stiffness_scale=0.05"
+      # the grains' full stiffness (G x 1) at the same pressures: what the angles and G0 of the DEM
+      # reference's material would be at G x 1 (docs/dem_reference.md)
+      for t in 1 2; do
+        add "check/G1_p50k_s$t" "--stage triaxial --set soil_test.pressure=50e3 --set dem.seed=$t --set dem.stiffness_scale=1 --set dem.probe_stiffness_scale=1"
+      done
       ;;
   esac
 done
