@@ -42,7 +42,7 @@ for p in 0.5 1.58 5 15.8 50 158 500; do
       for t in 1 2; do
         add "check/G1_p50k_s$t" "--stage triaxial --set soil_test.pressure=50e3 --set dem.seed=$t --set dem.stiffness_scale=1 --set dem.probe_stiffness_scale=1"
       done
-      for q in 5 500; do
+      for q in 5 15.8 158 500; do
         add "check/G1_p${q}k_s1" "--stage triaxial --set soil_test.pressure=${q}e3 --set dem.seed=1 --set dem.stiffness_scale=1 --set dem.probe_stiffness_scale=1"
       done
       ;;
