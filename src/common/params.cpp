@@ -56,18 +56,23 @@ ParamDef Integer(std::string key, double def, double lo, double hi, std::string 
   p.integer = acc;
   return p;
 }
-ParamDef Choice(std::string key, std::vector<std::string> choices, std::string def, std::string doc,
-                std::string* (*acc)(Scene&)) {
+ParamDef Text(std::string key, std::string doc, std::string* (*acc)(Scene&)) {
   ParamDef p{};
   p.key = std::move(key);
-  p.kind = ParamKind::Choice;
+  p.kind = ParamKind::Text;
   p.unit = "-";
   p.to_si = 1.0;
   p.default_value = kNone;
-  p.choices = std::move(choices);
-  p.default_text = std::move(def);
   p.doc = std::move(doc);
   p.text = acc;
+  return p;
+}
+ParamDef Choice(std::string key, std::vector<std::string> choices, std::string def, std::string doc,
+                std::string* (*acc)(Scene&)) {
+  ParamDef p = Text(std::move(key), std::move(doc), acc);
+  p.kind = ParamKind::Choice;
+  p.choices = std::move(choices);
+  p.default_text = std::move(def);
   return p;
 }
 // a TOML array of numbers, each in the range; default in TOML syntax
@@ -86,17 +91,6 @@ ParamDef RealList(std::string key, std::string unit, std::string def, double lo,
   p.upper_open = hi_open;
   p.doc = std::move(doc);
   p.list = acc;
-  return p;
-}
-ParamDef Text(std::string key, std::string doc, std::string* (*acc)(Scene&)) {
-  ParamDef p{};
-  p.key = std::move(key);
-  p.kind = ParamKind::Text;
-  p.unit = "-";
-  p.to_si = 1.0;
-  p.default_value = kNone;
-  p.doc = std::move(doc);
-  p.text = acc;
   return p;
 }
 ParamDef WithUnit(ParamDef p, std::string unit) {

@@ -15,7 +15,6 @@
 #include "calibration/quantities.h"
 #include "common/error.h"
 #include "common/output.h"
-#include "common/params.h"
 #include "common/scaling.h"
 #include "common/text.h"
 #include "study/rom_vs_dem.h"
@@ -114,23 +113,14 @@ std::vector<MemberCurves> ReadMemberCurves(const Ensemble& e) {
   return out;
 }
 
-// every scene value that can change a run's physics, as text: the members of one ensemble differ in
-// dem.seed only (dem.threads, the checkpoint, snapshot and record intervals change no number)
-std::map<std::string, std::string> PhysicalValues(Scene scene) {
+// every resolved scene value that can change a run's physics, as text: the members of one ensemble
+// differ in dem.seed only (dem.threads, the checkpoint, snapshot and record intervals change no number)
+std::map<std::string, std::string> PhysicalValues(const LoadedScene& loaded) {
   static const std::set<std::string> kIgnored = {"dem.seed", "dem.threads", "dem.checkpoint_every", "dem.vtk_every",
                                                  "dem.record_every"};
   std::map<std::string, std::string> v;
-  for (const ParamDef& p : SceneParams()) {
-    if (kIgnored.count(p.key)) continue;
-    if (p.real) v[p.key] = FormatValue(*p.real(scene) / p.to_si);
-    else if (p.integer) v[p.key] = std::to_string(*p.integer(scene));
-    else if (p.text) v[p.key] = *p.text(scene);
-    else if (p.list) {
-      std::string t;
-      for (double x : *p.list(scene)) t += (t.empty() ? "" : ",") + FormatValue(x / p.to_si);
-      v[p.key] = "[" + t + "]";
-    }
-  }
+  for (const ResolvedValue& r : loaded.values)
+    if (!kIgnored.count(r.key)) v[r.key] = r.text;
   return v;
 }
 
@@ -164,9 +154,10 @@ std::vector<Ensemble> SummariseEnsembles(const std::vector<std::string>& dirs, c
   for (size_t i = 0; i < dirs.size(); ++i) {
     const std::string& dir = dirs[i];
     const json dem = ReadDemSummary(dir, "dem-ensemble");
-    const Scene scene = LoadSceneWithParams(dir + "/scene.toml", {}, {}).scene;
+    const LoadedScene loaded = LoadSceneWithParams(dir + "/scene.toml", {}, {});
+    const Scene& scene = loaded.scene;
     Member m{dir, DemRunSummary(dem, dir + "/summary.json"), dem.value("status", std::string("?"))};
-    auto values = PhysicalValues(scene);
+    auto values = PhysicalValues(loaded);
     Group& g = groups[{scene.probe.cone_diameter, scene.gravity.N, values}];
     if (g.members.empty()) g = Group{scene.probe.cone_diameter, scene.gravity.N, std::move(values), i, {}};
     g.members.push_back(std::move(m));
