@@ -246,6 +246,10 @@ std::vector<ParamDef> BuildTable() {
       Real("rom.relaxation_exponent", "-", 1.0, 0.0, 0.0, false, 3.0, false,
            "n_l: l = l_r (p0 at the shaft's mid-depth / 1 kPa)^n_l (confinement resists the tip's disturbance)",
            REAL(rom.relaxation_exponent)),
+      Real("rom.relaxation_residual", "-", 1.0, 0.0, 0.0, false, 0.99, false,
+           "r_res: the share of the shaft anchor's force that the tip's advance leaves in TPO: "
+           "r_res + (1 - r_res) exp(-tip advance / l) (friction fatigue; 0: it relaxes fully)",
+           REAL(rom.relaxation_residual)),
       Choice("rom.oscillation_model", {"constant", "flow_rule"}, "constant",
              "the oscillating tip's resistance: constant, F_z = (1 - r_osc) Q_T; flow_rule, the rigid-plastic "
              "tip's resultant normal to (F_z/Q_T)^2 + (F_x/Q_x)^2 = 1 turns with its velocity (no factor)",

@@ -89,6 +89,7 @@ struct RomSpec {
   double peak_expansion = {};         ///< [-] ER at which the constant-velocity test force is steady
   double relaxation_length = {};      ///< [m] l_r: shaft force decays as exp(-advance / l) in TPO, at 1 kPa
   double relaxation_exponent = {};    ///< [-] n_l: l = l_r (p0,shaft / 1 kPa)^n_l (confinement resists disturbance)
+  double relaxation_residual = {};    ///< [-] r_res: the shaft force relaxes to r_res, r_res + (1 - r_res) exp(-advance / l)
   std::string oscillation_model = {};  ///< "constant" (F_z = (1 - r_osc) Q_T) or "flow_rule" (rom/oscillation.h)
   double oscillation_reduction = {};  ///< [-] r_osc: Q_T with oscillation = (1 - r_osc) Q_T (model "constant")
   double lateral_cone_factor = {};    ///< [-] f_x: lateral cone force F_Tcone,x = f_x q_c A_x

@@ -88,8 +88,11 @@ struct Context {
 
 double Lerp(double a, double b, double t) { return a + (b - a) * std::clamp(t, 0.0, 1.0); }
 
-// shaft force relaxation with tip advance (TPO closure): exp(-d_tip / l_r)
-double ShaftRelaxation(const Context& c, double d_tip) { return std::exp(-d_tip / c.relaxation_length); }
+// shaft force relaxation with tip advance (TPO closure): r_res + (1 - r_res) exp(-d_tip / l)
+double ShaftRelaxation(const Context& c, double d_tip) {
+  const double r_res = c.m->scene->rom.relaxation_residual;
+  return r_res + (1.0 - r_res) * std::exp(-d_tip / c.relaxation_length);
+}
 
 // tip anchor force lost as the shaft contracts (SC closure): 1 - iota (1 - u_S / u_S,SC start)
 double TipRelaxation(const Context& c, double u_S) {

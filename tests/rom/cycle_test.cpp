@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "common/params.h"
 #include "common/scene.h"
+#include "rom/anchor.h"
 
 namespace burrow::rom {
 namespace {
@@ -50,6 +51,28 @@ TEST(Cycle, CompletesAtTheStudysGravities) {
     EXPECT_GT(r.F_S_r_target, 0.0);
     EXPECT_NEAR(r.F_S_r_target, s.cycle.target_fraction * r.F_S_r_peak, 1e-9 * r.F_S_r_peak);
   }
+}
+
+TEST(Cycle, ShaftRelaxesToItsResidualShareInTPO) {
+  // a fast relaxation (l = 2 mm) with nothing left makes the shaft anchor lose its hold in TPO
+  // (it runs away, C2, or its force drops below the tip's push, C3); with a residual share r_res
+  // it comes to rest where r_res times its curve holds the target, and the tip advances in full (C4)
+  Scene s = DefaultScene();
+  s.rom.relaxation_length = 0.002;
+  s.rom.relaxation_exponent = 0.0;
+  RunSummary full = RunCycles(s);
+  ASSERT_GE(full.stages.size(), 2u) << full.message;
+  EXPECT_NE(full.stages[1].end, StageEnd::C4);
+
+  s.rom.relaxation_residual = 0.9;
+  RunSummary r = RunCycles(s);
+  ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+  const auto& tpo = r.stages[1];
+  EXPECT_EQ(tpo.end, StageEnd::C4);
+  const double R = 0.9 + 0.1 * std::exp(-tpo.tip_advance / s.rom.relaxation_length);
+  const AnchorCurve shaft = ShaftAnchorAtInstallDepth(s);
+  EXPECT_NEAR(R * shaft.Force(tpo.ER_S_end), r.F_S_r_target, 0.01 * r.F_S_r_target);
+  EXPECT_GT(tpo.ER_S_end, r.stages[0].ER_S_end);  // it expanded to get there
 }
 
 TEST(Cycle, Table2ScalingIsExactForAScaleInvariantScene) {
