@@ -193,7 +193,7 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path) {
     if (!std::filesystem::exists(path)) throw InputError("calibration " + path + ": cannot be read (missing file)");
     Bad(path, "not valid TOML at line " + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
   }
-  CheckSpecKeys("calibration", path, t, "", {"title", "scene", "params", "dataset", "gravities", "validate", "parameter", "target", "optimizer"});
+  CheckSpecKeys("calibration", path, t, "", {"title", "scene", "params", "dataset", "gravities", "validate", "gravity_setting", "parameter", "target", "optimizer"});
   CalibrationSpec s;
   s.path = path;
   auto scene = t["scene"].value<std::string>();
@@ -209,6 +209,26 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path) {
   s.gravities = Gravities(path, t, "gravities");
   s.validate = Gravities(path, t, "validate");
   if (s.gravities.empty()) Bad(path, "gravities: missing or empty (the gravities to fit, e.g. [\"1/6\", 1, 15])");
+  if (t.contains("gravity_setting")) {
+    const toml::array* gs = t["gravity_setting"].as_array();
+    if (!gs) Bad(path, "gravity_setting: must be an array of tables [[gravity_setting]] with N, key, value");
+    for (size_t i = 0; i < gs->size(); ++i) {
+      std::string where = "gravity_setting[" + std::to_string(i) + "]";
+      const toml::table* g = gs->get(i)->as_table();
+      if (!g) Bad(path, where + ": must be a table with N, key, value");
+      CheckSpecKeys("calibration", path, *g, where + ".", {"N", "key", "value"});
+      GravitySetting set;
+      if (!g->contains("N")) Bad(path, where + ".N: missing (the gravity it applies at)");
+      set.N = Gravity(path, *g->get("N"), where + ".N");
+      auto key = (*g)["key"].value<std::string>();
+      if (!key) Bad(path, where + ".key: missing (a real-valued scene key, e.g. \"soil.K0\")");
+      set.key = *key;
+      auto value = (*g)["value"].value<double>();
+      if (!value) Bad(path, where + ".value: missing or not a number (in the key's scene-file unit)");
+      set.value = *value;
+      s.gravity_settings.push_back(set);
+    }
+  }
 
   const toml::array* params = t["parameter"].as_array();
   if (!params || params->empty()) Bad(path, "parameter: give at least one [[parameter]] with a key");
@@ -265,11 +285,11 @@ CalibrationResult Calibrate(const CalibrationSpec& spec, const Scene& base, cons
   auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   ParameterSpace space(spec.parameters);
-  Objective objective(base, space, dataset, spec.targets, spec.gravities);
+  Objective objective(base, space, dataset, spec.targets, spec.gravities, true, spec.gravity_settings);
   // the held-out set is checked before minutes of fitting, not after
   std::optional<Objective> held;
   if (!spec.validate.empty()) {
-    held.emplace(base, space, dataset, spec.targets, spec.validate, false);
+    held.emplace(base, space, dataset, spec.targets, spec.validate, false, spec.gravity_settings);
     if (held->observation_count() == 0)
       throw InputError("calibration " + spec.path + ": validate: the dataset has no observation of the targets at "
                        "the held-out gravities");

@@ -32,6 +32,7 @@ struct CalibrationSpec {
   std::string dataset;                     ///< dataset path ("" = the shipped study dataset)
   std::vector<double> gravities;           ///< [-] N the calibration fits
   std::vector<double> validate;            ///< [-] held-out N: predicted, not fitted
+  GravitySettings gravity_settings;        ///< scene values that differ by gravity ([[gravity_setting]])
   std::vector<FreeParameterSpec> parameters;
   std::vector<Target> targets;
   OptimizerSpec optimizer;

@@ -12,8 +12,19 @@ namespace burrow::calibration {
 
 Objective::Objective(const Scene& base, const ParameterSpace& space, const Dataset& dataset,
                      const std::vector<Target>& targets, const std::vector<double>& gravities,
-                     bool require_each_target)
+                     bool require_each_target, const GravitySettings& settings)
     : base_(base), space_(space), gravities_(gravities) {
+  settings_.resize(gravities_.size());
+  for (const auto& g : settings) {
+    const ParamDef* def = FindParam(g.key);
+    if (!def || !def->real)
+      throw InputError("calibration gravity setting " + g.key + ": not a real-valued scene key (docs/scenes.md)");
+    for (const auto& p : space_.params())
+      if (p.def == def) throw InputError("calibration gravity setting " + g.key + ": it is a free parameter too");
+    def->Check(g.value, "gravity setting at N = " + FormatValue(g.N));
+    for (size_t gi = 0; gi < gravities_.size(); ++gi)
+      if (std::abs(gravities_[gi] - g.N) <= 1e-9 * g.N) settings_[gi].push_back({def, g.value * def->to_si});
+  }
   const auto& known = KnownQuantities();
   for (const auto& t : targets) {
     if (std::find(known.begin(), known.end(), t.quantity) == known.end())
@@ -52,6 +63,7 @@ void Objective::RunAll(const std::vector<double>& u) {
   for (size_t gi = 0; gi < gravities_.size(); ++gi) {
     scenes_[gi] = s;
     scenes_[gi].gravity = GravityFromN(gravities_[gi]);
+    for (const auto& [def, value] : settings_[gi]) *def->real(scenes_[gi]) = value;
   }
   long failed = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : failed)

@@ -15,6 +15,7 @@
 #include "calibration/parameter_space.h"
 #include "common/cycle.h"
 #include "common/dataset.h"
+#include "common/params.h"
 #include "common/scene.h"
 
 namespace burrow::calibration {
@@ -38,15 +39,25 @@ struct Residual {
   bool within = false;       ///< inside the published range / matching category
 };
 
+/// A scene value that holds at one gravity only (e.g. the initial stress of a DEM bed prepared once
+/// and taken to each gravity): applied after the free parameters, in scene-file units.
+struct GravitySetting {
+  double N = 0.0;     ///< [-] the gravity it applies at
+  std::string key;    ///< a real-valued scene key, not a free parameter
+  double value = 0.0; ///< [scene-file unit]
+};
+using GravitySettings = std::vector<GravitySetting>;
+
 class Objective {
  public:
   /// `base` is the scene every evaluation starts from; observations of `targets` at `gravities`
   /// are taken from `dataset` (an observation applies when its N list contains the gravity).
   /// With `require_each_target` (fitting) every target must have an observation at one of the
   /// gravities; without it (held-out validation) targets the dataset has no number for are skipped.
+  /// `settings` at a gravity of `gravities` are applied there (the others are ignored).
   Objective(const Scene& base, const ParameterSpace& space, const Dataset& dataset,
             const std::vector<Target>& targets, const std::vector<double>& gravities,
-            bool require_each_target = true);
+            bool require_each_target = true, const GravitySettings& settings = {});
 
   /// J at unit-cube coordinates u (evaluates the six, or however many, gravities in parallel).
   double operator()(const std::vector<double>& u);
@@ -77,6 +88,7 @@ class Objective {
   std::vector<double> gravities_;
   std::vector<Obs> observations_;
   std::vector<Scene> scenes_;
+  std::vector<std::vector<std::pair<const ParamDef*, double>>> settings_;  // per gravity: key, SI value
   std::vector<RunSummary> runs_;
   long evaluations_ = 0, failed_runs_ = 0;
 };

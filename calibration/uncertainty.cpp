@@ -144,7 +144,7 @@ CalibrationCovariance CovarianceAt(const CalibrationSpec& spec, const std::strin
     c.dx_du.push_back(DxDu(p, x));
   }
   c.u = space.ToUnit(c.values);
-  Objective objective(fitted, space, dataset, spec.targets, spec.gravities);
+  Objective objective(fitted, space, dataset, spec.targets, spec.gravities, true, spec.gravity_settings);
   std::vector<double> r0;
   std::vector<std::vector<double>> J = ResidualJacobian(objective, c.u, c.step, &r0);
   c.evaluations = objective.evaluations();

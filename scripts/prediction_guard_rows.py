@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
-"""The held-out rows of a calibration as the table of tests/calibration/prediction_guard_test.cpp.
+"""The rows of a calibration as a guard table of tests/calibration/prediction_guard_test.cpp.
 
-  python3 scripts/prediction_guard_rows.py out/predict/calibration.json
+  python3 scripts/prediction_guard_rows.py out/predict/calibration.json            # held-out rows
+  python3 scripts/prediction_guard_rows.py --fitted out/calibrate_dem_reference/calibration.json
+                                                                                   # fitted, then held-out
+A row whose model run failed (no value) is guarded at an error of 1 (a failed prediction).
 """
 import json
 import sys
@@ -16,15 +19,18 @@ def gravity_text(N):
     return repr(N)
 
 
-def main(path):
-    rows = json.load(open(path))["validation"]
+def main(path, fitted):
+    doc = json.load(open(path))
+    rows = (doc["fitted"] if fitted else []) + doc["validation"]
     for row in rows:
-        if row["rel_error"] is None:
-            sys.exit(f"{path}: {row['id']} has no error (the model gave no value): fix the run first")
-        print('    {"%s", %s, "%s", %.4f},' % (row["quantity"], gravity_text(row["N"]), row["published"], row["rel_error"]))
+        err = 1.0 if row["rel_error"] is None else row["rel_error"]
+        print('    {"%s", %s, "%s", %.4f},' % (row["quantity"], gravity_text(row["N"]), row["published"], err))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    fitted = "--fitted" in args
+    args = [a for a in args if a != "--fitted"]
+    if len(args) != 1:
         sys.exit(__doc__)
-    main(sys.argv[1])
+    main(args[0], fitted)

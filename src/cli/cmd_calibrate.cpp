@@ -151,8 +151,15 @@ void AddCalibrateCommand(CLI::App& app) {
         << " --out " << args->out << "`\n\n"
         << "Scene `" << spec.scene << "`, dataset `" << (spec.dataset.empty() ? DefaultDatasetPath() : spec.dataset)
         << "`, optimiser " << spec.optimizer.global << " (" << spec.optimizer.global_evaluations << ") + "
-        << spec.optimizer.local << " (" << spec.optimizer.local_evaluations << "), seed " << spec.optimizer.seed
-        << ".\n\nObjective " << FormatValue(r.objective_before) << " -> " << FormatValue(r.objective_after) << " in "
+        << spec.optimizer.local << " (" << spec.optimizer.local_evaluations << "), seed " << spec.optimizer.seed << ".";
+    if (!spec.gravity_settings.empty()) {
+      rep << " Scene values by gravity:";
+      for (size_t i = 0; i < spec.gravity_settings.size(); ++i)
+        rep << (i ? "," : "") << " " << spec.gravity_settings[i].key << " = " << FormatValue(spec.gravity_settings[i].value)
+            << " at N = " << FormatValue(spec.gravity_settings[i].N);
+      rep << ".";
+    }
+    rep << "\n\nObjective " << FormatValue(r.objective_before) << " -> " << FormatValue(r.objective_after) << " in "
         << r.evaluations << " evaluations" << (r.interrupted ? " (INTERRUPTED: best point so far)" : "") << " (" << r.failed_runs << " failed model runs, counted as penalties), "
         << FormatValue(std::round(r.wall_time_s * 10) / 10) << " s. Termination: " << r.termination << "\n\n"
         << "## Parameters\n\n| key | unit | start | calibrated | std error | search range | identifiable |\n|---|---|---|---|---|---|---|\n";

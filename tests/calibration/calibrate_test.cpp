@@ -4,8 +4,14 @@
 
 #include <gtest/gtest.h>
 #include <cmath>
+#include <cctype>
+#include <nlohmann/json.hpp>
+#include <map>
+#include <fstream>
+#include <filesystem>
 
 #include "calibration/quantities.h"
+#include "common/dataset.h"
 #include "common/error.h"
 #include "common/scene.h"
 #include "rom/cycle.h"
@@ -84,6 +90,40 @@ TEST(Calibrate, ReportsAParameterTheTargetsDoNotSee) {
   EXPECT_TRUE(noted);
 }
 
+TEST(Calibrate, RecoversAParameterWhereTheSceneDiffersByGravity) {
+  // the synthetic truth has K0 0.9 at 1 g and 0.55 at 15 g (as a bed prepared once and taken to
+  // each gravity); with those gravity settings the fit recovers phi, without them it cannot
+  Scene truth = DefaultScene();
+  truth.soil.phi = 40.0 * kDeg;
+  truth.soil.K0_model = "given";
+  Dataset data;
+  for (auto [N, K0] : {std::pair{1.0, 0.9}, std::pair{15.0, 0.55}}) {
+    Scene t = truth;
+    t.soil.K0 = K0;
+    Dataset d = Synthetic(t, {N}, {"F_S_r_target", "ER_S_after_SE"});
+    data.observations.insert(data.observations.end(), d.observations.begin(), d.observations.end());
+  }
+  CalibrationSpec spec = Spec({{"soil.phi", "", 30, 48}}, 0, 80);
+  spec.gravities = {1.0, 15.0};
+  spec.targets = {{"F_S_r_target", 0.05}, {"ER_S_after_SE", 0.05}};
+  Scene start = truth;
+  start.soil.phi = 36.0 * kDeg;
+  start.soil.K0 = 0.45;
+  CalibrationResult without = Calibrate(spec, start, data);
+  spec.gravity_settings = {{1.0, "soil.K0", 0.9}, {15.0, "soil.K0", 0.55}, {5.0, "soil.K0", 0.1}};  // 5 g: not fitted, ignored
+  CalibrationResult with = Calibrate(spec, start, data);
+  EXPECT_NEAR(with.parameters[0].value, 40.0, 0.05);
+  EXPECT_LT(with.objective_after, 1e-4);
+  EXPECT_GT(without.objective_after, 100 * with.objective_after);
+  // a setting must be a real-valued key, in its range, and not a free parameter
+  spec.gravity_settings = {{15.0, "soil.no_such_key", 0.5}};
+  EXPECT_THROW(Calibrate(spec, start, data), InputError);
+  spec.gravity_settings = {{15.0, "soil.K0", -1.0}};
+  EXPECT_THROW(Calibrate(spec, start, data), InputError);
+  spec.gravity_settings = {{15.0, "soil.phi", 40.0}};
+  EXPECT_THROW(Calibrate(spec, start, data), InputError);
+}
+
 TEST(Calibrate, BadSpecsAreInputErrors) {
   Scene s = DefaultScene();
   Dataset data = Synthetic(s, {1.0}, {"F_S_r_target"});
@@ -117,6 +157,54 @@ TEST(Calibrate, DemCalibrationFileHasItsData) {
   for (const auto& t : spec.targets)
     for (double N : all) EXPECT_FALSE(Find(data, t.quantity, N).empty()) << t.quantity << " at N = " << N;
   EXPECT_NO_THROW(ParameterSpace space(spec.parameters));
+}
+
+// the calibration on the DEM reference: its dataset holds every target at every gravity, and its
+// gravity settings are the mean bed K0 of the finished ensemble members at each gravity
+TEST(Calibrate, DemReferenceCalibrationHasItsDataAndTheBedsK0) {
+  const std::string src = BURROW_SOURCE_DIR;
+  CalibrationSpec spec = LoadCalibrationSpec(src + "/calibration/dem_reference.toml");
+  Dataset data = LoadDataset(spec.dataset);
+  std::vector<double> all = spec.gravities;
+  all.insert(all.end(), spec.validate.begin(), spec.validate.end());
+  for (const auto& t : spec.targets)
+    for (double N : all) EXPECT_FALSE(Find(data, t.quantity, N).empty()) << t.quantity << " at N = " << N;
+  std::map<double, std::vector<double>> K0;  // N -> the members' bed K0
+  for (const auto& dir : std::filesystem::directory_iterator(src + "/data/dem/reference")) {
+    if (!dir.is_directory()) continue;
+    for (const auto& m : std::filesystem::directory_iterator(dir.path())) {
+      const std::string name = m.path().filename().string();
+      if (!m.is_directory() || name.size() < 2 || name[0] != 's' || !std::isdigit(static_cast<unsigned char>(name[1])))
+        continue;  // the ensembles' members only (s1, s2, ...), not the checks of the set-up
+      nlohmann::json j = nlohmann::json::parse(std::ifstream(m.path() / "summary.json"));
+      K0[j["gravity"]["N"].get<double>()].push_back(j["bed"]["K0"].get<double>());
+    }
+  }
+  for (double N : all) {
+    const GravitySetting* set = nullptr;
+    for (const auto& g : spec.gravity_settings)
+      if (g.key == "soil.K0" && std::abs(g.N - N) < 1e-9) set = &g;
+    ASSERT_NE(set, nullptr) << "no soil.K0 at N = " << N;
+    double mean = 0.0;
+    for (double k : K0[N]) mean += k / K0[N].size();
+    ASSERT_FALSE(K0[N].empty()) << "no member at N = " << N;
+    EXPECT_NEAR(set->value, mean, 1e-4) << "N = " << N << ": the members' mean bed K0 (" << K0[N].size() << " members)";
+  }
+}
+
+TEST(Calibrate, BadGravitySettingsInTheFileAreInputErrors) {
+  const std::string path = ::testing::TempDir() + "/gravity_setting.toml";
+  auto load = [&](const std::string& setting) {
+    std::ofstream(path) << "scene = \"scene.toml\"\ngravities = [1]\n[[parameter]]\nkey = \"soil.phi\"\n"
+                           "[[target]]\nquantity = \"F_S_r_target\"\n[[gravity_setting]]\n" << setting;
+    return LoadCalibrationSpec(path);
+  };
+  CalibrationSpec ok = load("N = \"1/6\"\nkey = \"soil.K0\"\nvalue = 0.6\n");
+  ASSERT_EQ(ok.gravity_settings.size(), 1u);
+  EXPECT_NEAR(ok.gravity_settings[0].N, 1.0 / 6.0, 1e-12);
+  EXPECT_THROW(load("N = 1\nkey = \"soil.K0\"\n"), InputError);            // no value
+  EXPECT_THROW(load("key = \"soil.K0\"\nvalue = 0.6\n"), InputError);      // no N
+  EXPECT_THROW(load("N = 1\nkey = \"soil.K0\"\nvalue = 0.6\nunit = \"-\"\n"), InputError);  // unknown key
 }
 
 }  // namespace
