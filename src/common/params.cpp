@@ -268,6 +268,10 @@ std::vector<ParamDef> BuildTable() {
            "chi_c: anchor wall damping c = chi_c A sqrt(G rho_b) (shear-wave radiation)", REAL(rom.damping_factor)),
       Real("rom.interaction", "-", 1.0, 0.3, 0.0, false, 0.95, false,
            "iota: share of the tip anchor force lost when the shaft contracts fully (SC)", REAL(rom.interaction)),
+      Choice("rom.tip_shaft_interaction", {"none", "elastic"}, "none",
+             "the held shaft anchor while the tip anchor expands below it: none, it keeps its force; elastic, it "
+             "loses what the tip's expansion relieves at its wall (the source method, rom/anchor.h)",
+             TEXT(rom.tip_shaft_interaction)),
       Integer("rom.quadrature_points", 4, 1, 20, "Gauss-Legendre points along an anchor's length",
               INT(rom.quadrature_points)),
 

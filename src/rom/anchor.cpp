@@ -181,6 +181,13 @@ AnchorCurve TipAnchorAfterAdvance(const Scene& s, double tip_advance) {
                      s.ip.install != "wished_in_place");
 }
 
+double TipShaftUnloadingStiffness(double G, double a, double h_T, double r, double h_S, double gap) {
+  BURROW_ASSERT(G > 0.0 && a > 0.0 && h_T > 0.0 && r > 0.0 && h_S > 0.0 && gap >= 0.0, "positive geometry");
+  auto inv_rho = [r](double s) { return 1.0 / std::hypot(r, s); };
+  const double s0 = gap, s1 = gap + h_S;
+  return 2.0 * M_PI * G * a * r * (inv_rho(s0) - inv_rho(s1) - inv_rho(s0 + h_T) + inv_rho(s1 + h_T));
+}
+
 AnchorCurve::~AnchorCurve() = default;
 AnchorCurve::AnchorCurve(AnchorCurve&&) noexcept = default;
 AnchorCurve& AnchorCurve::operator=(AnchorCurve&&) noexcept = default;

@@ -84,6 +84,19 @@ AnchorCurve ShaftAnchorAtInstallDepth(const Scene& scene);
 /// at rest when the probe was wished in place).
 AnchorCurve TipAnchorAfterAdvance(const Scene& scene, double tip_advance);
 
+/// [N/m] How much a held shaft anchor's radial force falls per metre of the tip anchor's radial
+/// expansion below it (rom.tip_shaft_interaction = "elastic"): the source method (Sagaseta 1987;
+/// Sagaseta, Whittle & Santagata 1997) takes the expanding tip anchor (radius a, length h_T) as a
+/// line of dilatation centres on the axis, u_T a / 2 per unit length, which gives the plane-strain
+/// cavity field u = u_T a / r beside it. At the held shaft wall (radius r, heights s above the tip
+/// anchor's top) the soil's pressure changes by the field's radial stress less what the wall's
+/// fixity takes back (2 G u_r / r, the elastic cavity's stiffness):
+///   dp(s) = -G u_T a [m(s) - m(s + h_T)],  m(s) = s / (r^2 + s^2)^(3/2),
+/// a relief that peaks at s = r / sqrt(2). Over the shaft, s from `gap` to gap + h_S, with the
+/// shaft's mean shear modulus G [Pa]:
+///   k = 2 pi G a r [1/rho(s0) - 1/rho(s1) - 1/rho(s0 + h_T) + 1/rho(s1 + h_T)],  rho(s) = sqrt(r^2 + s^2).
+double TipShaftUnloadingStiffness(double G, double a, double h_T, double r, double h_S, double gap);
+
 /// rom.peak_expansion (the SE target is ShaftAnchorTarget of common/cycle_rules.h on it).
 inline double ShaftPeakForce(const AnchorCurve& shaft, const RomSpec& rom) { return shaft.Force(rom.peak_expansion); }
 

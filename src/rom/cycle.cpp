@@ -83,6 +83,7 @@ struct Context {
   int root_slot[kRoots] = {};  // the root slots the integrator watches (ActiveRoots), in order
   int active_roots = 0;
   double relaxation_length = 0.0;  // [m] l of the shaft's relaxation in this cycle
+  double k_TS = 0.0;  // [N/m] the held shaft's force lost per metre of tip anchor expansion (0: none)
   bool sc_done = false;
 };
 
@@ -211,6 +212,7 @@ Forces Evaluate(const Context& c, const double* y) {
   Forces f{};
   const bool same_relax = y[kDTip] == c.relax_d_tip && c.relaxation_length == c.relax_length;
   f.F_S = SoilForce(c.shaft, y[kUS], same_relax ? c.relax_S : ShaftRelaxation(c, y[kDTip]));
+  if (c.k_TS > 0.0) f.F_S = std::max(0.0, f.F_S - c.k_TS * std::max(0.0, y[kUT]));
   f.F_T = SoilForce(c.tip, y[kUT], TipRelaxation(c, y[kUS]));
   const TipResistance tip = c.stage == Stage::TPO ? TipInTPO(c, y[kDTip]) : TipResistance{};
   f.Q_T = tip.F_z;
@@ -622,14 +624,18 @@ class Integrator {
   long erk_steps_ = 0, erk_rhs_ = 0, erk_fails_ = 0;  // ERKStep's counters when last banked
 };
 
+// [Pa] the shear modulus averaged over an anchor's length
+double MeanShearModulus(const AnchorCurve& curve) {
+  double G = 0.0;
+  for (const auto& pt : curve.points()) G += pt.G * pt.weight / curve.length();
+  return G;
+}
+
 // mass, damping and unloading stiffness of an anchor wall from its curve
 void SetAnchorDynamics(Anchor& a, const Scene& s, double rho_b, double part_mass) {
   double h = a.curve->length();
-  double G_mean = 0.0, K = 0.0;
-  for (const auto& pt : a.curve->points()) {
-    G_mean += pt.G * pt.weight / h;
-    K += 4.0 * M_PI * pt.G * pt.weight;  // dF/du of 2 pi a h (p0 + 2 G u / a0) at u = 0
-  }
+  double G_mean = MeanShearModulus(*a.curve), K = 0.0;
+  for (const auto& pt : a.curve->points()) K += 4.0 * M_PI * pt.G * pt.weight;  // dF/du of 2 pi a h (p0 + 2 G u / a0) at u = 0
   a.m = part_mass + s.rom.added_mass_factor * rho_b * M_PI * a.R0 * a.R0 * h;
   a.c = s.rom.damping_factor * 2.0 * M_PI * a.R0 * h * std::sqrt(G_mean * rho_b);
   a.K_el = K;
@@ -934,6 +940,10 @@ class CycleRun {
     c_.tip.curve.emplace(scene_, AnchorKind::Tip, now.tip_top, now.tip_bot, model_.g.R_c, AnchorTableMax(cy_.ER_T_max),
                          !no_ip);
     SetAnchorDynamics(c_.tip, scene_, model_.rho_b, scene_.probe.density * M_PI * model_.g.R_c * model_.g.R_c * model_.g.h_T);
+    // the held shaft loses what the tip anchor's expansion relieves at its wall (until the cycle ends)
+    if (scene_.rom.tip_shaft_interaction == "elastic")
+      c_.k_TS = TipShaftUnloadingStiffness(MeanShearModulus(*c_.shaft.curve), model_.g.R_c, model_.g.h_T, model_.g.R_S,
+                                           model_.g.h_S, now.tip_top - now.shaft_bot);
     double F_T_target = TipAnchorTarget(Q_S_ref, Q_T_end, scene_.soil.friction);
     if (cycle == 1) out_.F_Tcyl_r_target = F_T_target;
     end = RunIncrements(Stage::TAE, c_.tip, kVT, F_T_target, StageEnd::C5, StageEnd::C6);
@@ -999,6 +1009,7 @@ class CycleRun {
     c_.tip.control = Control::Held;
     CloseStage(end.end);
     if (recorder_) recorder_(Sample(c_, integ().t(), cycle, y(), integ().works()));
+    c_.k_TS = 0.0;
 
     // the next cycle starts where this one ended
     double advance = y()[kDShaft];

@@ -84,6 +84,37 @@ TEST(AnchorCurve, ExactScalingWithGravityWhenStiffnessIsProportionalToStress) {
   for (double er : {0.0, 1e-3, 0.1, 0.4}) EXPECT_NEAR(cb.Force(er) / ca.Force(er), 7.0, 7.0 * 1e-9) << er;
 }
 
+// the closed form against the superposition it stands for, summed numerically: point dilatation
+// centres (u = C x / rho^3, sigma = 2 G C (I / rho^3 - 3 x x / rho^5)) along the tip anchor's axis,
+// the wall's pressure change -sigma_rr - 2 G u_r / r at each height of the held shaft
+TEST(TipShaftUnloading, ClosedFormIsTheSumOfTheSourcesOverTheShaft) {
+  const double G = 2e6, a = 0.0178, h_T = 0.0356, r = 0.0187, h_S = 0.178;
+  for (double gap : {0.0, 0.0356, 0.0712, 0.2}) {
+    const int n_src = 400, n_s = 2000;
+    const double q = a / 2.0;  // per unit u_T and length
+    double F = 0.0;            // [N per m of u_T] the force lost
+    for (int j = 0; j < n_s; ++j) {
+      const double s = gap + (j + 0.5) * h_S / n_s;  // height above the tip anchor's top
+      double sigma_rr = 0.0, u_r = 0.0;
+      for (int i = 0; i < n_src; ++i) {
+        const double dz = (i + 0.5) * h_T / n_src;  // source depth below the top
+        const double C = q * h_T / n_src, v = s + dz, rho2 = r * r + v * v, rho = std::sqrt(rho2);
+        u_r += C * r / (rho2 * rho);
+        sigma_rr += 2.0 * G * C * (1.0 / (rho2 * rho) - 3.0 * r * r / (rho2 * rho2 * rho));
+      }
+      const double dp = -sigma_rr - 2.0 * G * u_r / r;  // compression positive
+      F -= 2.0 * M_PI * r * dp * h_S / n_s;
+    }
+    const double k = TipShaftUnloadingStiffness(G, a, h_T, r, h_S, gap);
+    EXPECT_NEAR(k, F, 1e-4 * F) << "gap " << gap;
+    EXPECT_GT(k, 0.0);
+  }
+  // farther from the tip anchor, less relief; proportional to G
+  EXPECT_LT(TipShaftUnloadingStiffness(G, a, h_T, r, h_S, 0.1), TipShaftUnloadingStiffness(G, a, h_T, r, h_S, 0.05));
+  EXPECT_NEAR(TipShaftUnloadingStiffness(2 * G, a, h_T, r, h_S, 0.05), 2 * TipShaftUnloadingStiffness(G, a, h_T, r, h_S, 0.05),
+              1e-12 * TipShaftUnloadingStiffness(G, a, h_T, r, h_S, 0.05));
+}
+
 }  // namespace
 TEST(AnchorCurve, WedgeMobilisesWithTheWallMovement) {
   // delta_w > 0: the response above p0 grows as tanh(2 u / (delta_w h)); the curve starts where

@@ -10,6 +10,7 @@
 #include "common/params.h"
 #include "common/scene.h"
 #include "rom/anchor.h"
+#include "rom/probe_geometry.h"
 
 namespace burrow::rom {
 namespace {
@@ -73,6 +74,32 @@ TEST(Cycle, ShaftRelaxesToItsResidualShareInTPO) {
   const AnchorCurve shaft = ShaftAnchorAtInstallDepth(s);
   EXPECT_NEAR(R * shaft.Force(tpo.ER_S_end), r.F_S_r_target, 0.01 * r.F_S_r_target);
   EXPECT_GT(tpo.ER_S_end, r.stages[0].ER_S_end);  // it expanded to get there
+}
+
+TEST(Cycle, HeldShaftLosesWhatTheTipAnchorRelievesInTAE) {
+  // the elastic tip-shaft interaction changes nothing before TAE and then takes k_TS u_T off the
+  // held shaft's force (rom/anchor.h TipShaftUnloadingStiffness)
+  Scene s = DefaultScene();
+  RunSummary none = RunCycles(s);
+  s.rom.tip_shaft_interaction = "elastic";
+  RunSummary elastic = RunCycles(s);
+  ASSERT_EQ(none.status, RunStatus::Ok) << none.message;
+  ASSERT_EQ(elastic.status, RunStatus::Ok) << elastic.message;
+  for (int i : {0, 1}) {
+    EXPECT_EQ(elastic.stages[i].F_S_r_end, none.stages[i].F_S_r_end);
+    EXPECT_EQ(elastic.stages[i].ER_S_end, none.stages[i].ER_S_end);
+  }
+  const auto& tae = elastic.stages[2];
+  ASSERT_EQ(tae.stage, Stage::TAE);
+  EXPECT_EQ(tae.ER_T_end, none.stages[2].ER_T_end);  // the tip anchor does not feel the shaft's force
+  const ProbeGeometry g = MakeProbeGeometry(s.probe);
+  const AnchorCurve shaft = ShaftAnchorAtInstallDepth(s);
+  double G = 0.0;
+  for (const auto& pt : shaft.points()) G += pt.G * pt.weight / shaft.length();
+  const double k = TipShaftUnloadingStiffness(G, g.R_c, g.h_T, g.R_S, g.h_S, g.h_N + tae.tip_advance);
+  const double drop = none.stages[2].F_S_r_end - tae.F_S_r_end;
+  EXPECT_GT(drop, 0.0);
+  EXPECT_NEAR(drop, k * tae.ER_T_end * g.R_c, 1e-6 * none.stages[2].F_S_r_end);
 }
 
 TEST(Cycle, Table2ScalingIsExactForAScaleInvariantScene) {
