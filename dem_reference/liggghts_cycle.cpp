@@ -75,6 +75,21 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
   out.peak_expansion = sc.dem.peak_expansion;
   out.max_stage_chunks = long(std::ceil(sc.dem.max_stage_time / (out.chunk * dt)));
   out.advance_limit = AdvanceLimit(cy, 2.0 * R_c);
+  {
+    // chunks to travel `distance` at `velocity`, the last chunk landing on the end; at most the timeout
+    const double T = out.chunk * dt;
+    auto chunks_to = [&](double distance, double velocity) {
+      return std::min(out.max_stage_chunks, long(std::ceil(distance / (velocity * T) * (1.0 - 1e-12))));
+    };
+    out.peak_test_chunks = 2 * long(std::ceil(sc.dem.peak_expansion * R_S / (cy.peak_velocity * T) * (1.0 - 1e-12)));
+    const double overshoot = out.servo_velocity * T;  // an expansion limit is tested after the chunk that passes it
+    out.stage_max_chunks = {out.max_stage_chunks,
+                            chunks_to(out.advance_limit, cy.tip_velocity),
+                            out.max_stage_chunks,
+                            chunks_to(cy.ER_S_max * R_S + overshoot, cy.contraction_velocity),
+                            chunks_to(out.advance_limit, cy.retraction_velocity),
+                            chunks_to(cy.ER_T_max * R_c + overshoot, cy.contraction_velocity)};
+  }
   out.parts = {"shaft", "neck", "tip", "cone"};
   const int S = in.staves;
   const std::string TC = N(out.chunk * dt), C = std::to_string(out.chunk), DT = N(dt);
@@ -167,6 +182,7 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
     << "variable Q_T equal f_neck[3]+" << sum(tip, "[3]") << "+f_cone[3]\n"
     << "variable F_x equal f_cone[1]\n";
   d << "variable absF_x equal abs(f_cone[1])\n";
+  d << "# [s] the run's loop time so far (the cost probe, cycle_probe_chunks > 0)\nvariable loop_time equal cpu\n";
   d << "# radial velocities [m/s]: kinematic (kin_) plus the force servo (srv_), both constant over a chunk\n"
     << "variable vr_S equal v_kin_S+v_srv_S\nvariable vr_T equal v_kin_T+v_srv_T\n"
     << "variable vz_S equal v_vz_sh\nvariable vz_T equal v_vz_tip\nvariable zero equal 0\n";
@@ -329,12 +345,15 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
 
   // ---- peak test
   const double u_pk = out.peak_expansion * R_S, v_pk = cy.peak_velocity;
+  // the shaft's outward velocity for the next chunk: cycle.peak_velocity, the last chunk landing on u_pk
+  const std::string pk_out =
+      "variable kin_S equal $(" + Pick("(" + N(u_pk) + "-v_u_S)>=" + N(v_pk) + "*" + TC, N(v_pk), "(" + N(u_pk) + "-v_u_S)/" + TC) +
+      ")\n";
+  d << "if \"${cycle_probe_chunks} > 0\" then \"jump SELF cycle_probe\"\n";
   d << "\n# ---- F_S,r,peak: the shaft expands at cycle.peak_velocity = " << N(v_pk) << " m/s to ER_S = dem.peak_expansion = "
     << N(out.peak_expansion) << "\n# (no steadiness test); the largest chunk mean of F_S,r is the peak. It runs in place and the shaft\n"
        "# contracts back at the same velocity (burrow's DEM expands a copy of the state)\n"
-    << "label PK_loop\nvariable kin_S equal $(" << Pick("(" + N(u_pk) + "-v_u_S)>=" + N(v_pk) + "*" + TC, N(v_pk),
-                                                     "(" + N(u_pk) + "-v_u_S)/" + TC)
-    << ")\n" << run << update << "variable Fpk equal $(" << Pick("v_mF_S>v_Fpk", "v_mF_S", "v_Fpk") << ")\n"
+    << "label PK_loop\n" << pk_out << run << update << "variable Fpk equal $(" << Pick("v_mF_S>v_Fpk", "v_mF_S", "v_Fpk") << ")\n"
     << "if \"$(v_u_S>=" << N(u_pk) << "*(1-1e-9)) == 1\" then \"jump SELF PK_back\"\njump SELF PK_loop\n"
     << "label PK_back\nprint \"burrow: peak test F_S_r_peak ${Fpk} ER_S $(v_u_S/" << N(R_S) << ")\"\n"
     << "label PKB_loop\nvariable kin_S equal $(0-(" << Pick("v_u_S>=" + N(v_pk) + "*" + TC, N(v_pk), "v_u_S/" + TC)
@@ -440,7 +459,25 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
     << stage_end("TAC").substr(std::string("label TAC_end\n").size())
     << "print \"burrow: cycle done at step $(step)\"\njump SELF cycle_end\n"
     << "label cycle_stop\nprint \"burrow: cycle stopped ${end} at step $(step)\"\n"
-    << "label cycle_end\nvariable kin_S equal 0\nvariable kin_T equal 0\nvariable ctl_S equal 0\nvariable ctl_T equal 0\n";
+    << "label cycle_end\nvariable kin_S equal 0\nvariable kin_T equal 0\nvariable ctl_S equal 0\nvariable ctl_T equal 0\n"
+    << "jump SELF deck_end\n";
+
+  // ---- the cost probe: chunks of the peak test's expansion, timed. `cpu` (the run's loop time) is
+  // read at each chunk's last step by a fix. LIGGGHTS 3.8 refuses it between runs, gives 0 until the
+  // run's first thermo output and in every run with "pre no" (measured): so each chunk is a run with
+  // its set-up (not in the loop time) and thermo prints twice per chunk
+  d << "\n# ---- the cost probe (-var cycle_probe_chunks N): N chunks of the peak test's expansion with every mesh,\n"
+       "# each chunk's loop time from cpu at its last step; prints the time per step and stops\n"
+    << "label cycle_probe\nthermo " << out.chunk / 2 << "\nfix probe_time all ave/time " << C << " 1 " << C
+    << " v_loop_time\nvariable probe_s equal 0\nvariable probe_k0 equal $(step)\n"
+    << "label probe_loop\nvariable probe_k loop ${cycle_probe_chunks}\n" << pk_out << "run " << C << " post no\n"
+    << update
+    << "variable probe_s equal $(v_probe_s+f_probe_time)\n"
+    << "print \"burrow: cycle probe chunk ${probe_k} of ${cycle_probe_chunks}: " << C
+    << " steps in $(f_probe_time) s\"\nnext probe_k\njump SELF probe_loop\n"
+    << "print \"burrow: cycle probe " << out.meshes.size() << " meshes $(count(all)) grains $(step-v_probe_k0) steps "
+       "loop time ${probe_s} s: $(v_probe_s/(step-v_probe_k0)) s per step (wall, on this run's ranks)\"\n"
+    << "label deck_end\n";
   out.text = d.str();
   return out;
 }

@@ -23,6 +23,7 @@
 // stages, each switch a "burrow: stage NAME end CRITERION key value ..." line in the log.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,15 @@ struct LiggghtsCycleDeck {
   long max_stage_chunks = 0;       ///< [-] dem.max_stage_time in chunks (timeout)
   double advance_limit = 0.0;      ///< [m] C4: cycle.advance_max cone diameters (AdvanceLimit)
   double neck_hidden = 0.0;        ///< [m] the neck's length inside the closed shaft (slides out in TPO)
+  /// [chunks] the peak test: out to dem.peak_expansion at cycle.peak_velocity and back, the last chunk
+  /// of each way landing on its end (exact; the alignment of the step to a whole chunk before it, at
+  /// most one chunk, not counted)
+  long peak_test_chunks = 0;
+  /// [chunks] the most chunks each stage (SE, TPO, TAE, SC, SR, TAC) can take in the deck: SE and TAE
+  /// (force control) the timeout; TPO, SC, SR and TAC move at a constant velocity to a limit they
+  /// cannot pass (the advance limit; the largest expansion, ER_max x the radius plus one chunk at the
+  /// servo's largest velocity), so the chunks to that limit, at most the timeout
+  std::array<long, 6> stage_max_chunks{};
 };
 
 /// Throws InputError (one line naming the key, its value and what is allowed) when the scene asks for

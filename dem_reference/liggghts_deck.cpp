@@ -237,6 +237,9 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
       << N(deck.start_above_surface) << " m above the surface to " << N(sc.ip.depth) << " m below at "
       << N(sc.ip.velocity) << " m/s)\n"
       << "variable out_every index " << deck.output_every << "   # [steps] force averaging and output interval\n";
+  if (cycle)
+    d << "variable cycle_probe_chunks index 0   # [chunks] > 0: after the IP, time this many chunks of the peak test, "
+         "print the time per step, stop (the cost probe)\n";
   d << "\natom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\n"
        "units si\nhard_particles yes\n"
        "# columns of sub-domains over the full height: the bed sits low in a tall box\nprocessors * * 1\n";
@@ -370,6 +373,8 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
       deck.peak_expansion = c.peak_expansion;
       deck.max_stage_chunks = c.max_stage_chunks;
       deck.advance_limit = c.advance_limit;
+      deck.peak_test_chunks = c.peak_test_chunks;
+      deck.stage_max_chunks = c.stage_max_chunks;
       deck.meshes = c.meshes;
     }
   }

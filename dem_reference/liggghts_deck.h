@@ -23,6 +23,7 @@
 //                     time and the cone point's height, in forces.txt
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -98,6 +99,8 @@ struct LiggghtsDeck {
   double peak_expansion = 0.0;      ///< [-] ER_S of the peak test
   long max_stage_chunks = 0;        ///< [-] timeout in chunks
   double advance_limit = 0.0;       ///< [m] C4
+  long peak_test_chunks = 0;        ///< [chunks] the peak test, out and back (exact)
+  std::array<long, 6> stage_max_chunks{};  ///< [chunks] the most each stage SE..TAC can take (LiggghtsCycleDeck)
 };
 
 /// The model of the initial penetration, as `burrow dem --stage ip` builds it: the bed's

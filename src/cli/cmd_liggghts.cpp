@@ -1,6 +1,7 @@
 // burrow export liggghts SCENE --out DIR: the scene as a LIGGGHTS 3.8 input deck for MPI runs
 // (dem_reference/liggghts_deck.h), with the STL meshes of the probe, a manifest (deck.json), a
-// README with the mpirun command and the cost estimate, and a Slurm job script.
+// README with the mpirun command and the cost estimate, and a Slurm job script; with --stage cycle
+// the ROM of the same scene gives the estimate its stage durations.
 // burrow import liggghts DIR --json FILE: the run's forces.txt and log back into burrow's summary
 // (ImportLiggghtsRun, dem_reference/liggghts_results.h). docs/liggghts.md.
 #include <cmath>
@@ -12,11 +13,13 @@
 #include "cli/commands.h"
 #include "common/error.h"
 #include "common/output.h"
+#include "common/parameter_set.h"
 #include "common/scene.h"
 #include "dem_reference/bed_io.h"
 #include "dem_reference/liggghts_deck.h"
 #include "dem_reference/liggghts_job.h"
 #include "dem_reference/liggghts_results.h"
+#include "rom/scene_run.h"
 
 namespace burrow::cli {
 namespace {
@@ -50,9 +53,34 @@ void RunExport(const ExportArgs& a) {
     opt.bed_surface = MeasureSettledBed(setup, bed.state).surface_height;
   }
   LiggghtsDeck deck = MakeLiggghtsDeck(sc, setup, opt);
-  const LiggghtsCost cost = EstimateLiggghtsCost(deck, sc.gravity.g);
+  // the cycle's stage durations from the ROM of the same scene, with the parameter set burrow run uses
+  RomStageTimes rom_times;
+  if (a.stage == "cycle") {
+    const ParameterSet ps = ResolveParameterSet(a.scene, a.params, false);
+    const LoadedScene rom_scene = LoadSceneWithParams(a.scene, ps.files, a.sets);
+    std::string source = "`burrow run " + a.scene + " --stage cycle";
+    for (const auto& p : a.params) source += " --params " + p;
+    for (const auto& set : a.sets) source += " --set " + set;
+    source += "`, " + ParameterSetLine(ps);
+    try {
+      const rom::SceneRun run = rom::RunScene(rom_scene.scene, rom::RunStage::Cycle);
+      source += ", status " + std::string(RunStatusName(run.run.status)) + ", ends " + FirstCycleEnds(run.run, true);
+      rom_times = RomStageTimesOf(run.run, source);
+    } catch (const InputError& e) {
+      rom_times.source = source + "; the ROM refused the scene: " + e.what();
+    }
+  }
+  const LiggghtsCost cost = EstimateLiggghtsCost(deck, sc.gravity.g, a.stage == "cycle" ? &rom_times : nullptr);
 
   nlohmann::json parts = deck.parts;
+  nlohmann::json cost_parts = nlohmann::json::array();
+  for (const LiggghtsCostPart& p : cost.parts)
+    cost_parts.push_back({{"name", p.name},
+                          {"steps", p.steps},
+                          {"seconds", p.seconds},
+                          {"rom_seconds", p.rom_seconds >= 0.0 ? nlohmann::json(p.rom_seconds) : nlohmann::json(nullptr)},
+                          {"core_hours", p.core_hours},
+                          {"basis", p.basis}});
   nlohmann::json files = nlohmann::json::array();
   for (const auto& f : deck.files) files.push_back(f.path);
   nlohmann::json manifest = {
@@ -79,8 +107,15 @@ void RunExport(const ExportArgs& a) {
       {"box", {{"lo", deck.box.lo}, {"hi", deck.box.hi}}},
       {"cost", {{"settle_steps_estimate", cost.settle_steps},
                 {"ip_steps", cost.ip_steps},
+                {"cycle_steps_estimate", cost.cycle_steps},
                 {"core_hours", cost.core_hours},
-                {"rate_particle_steps_per_cpu_s", kLiggghtsRate}}},
+                {"ranks", cost.ranks},
+                {"wall_hours", cost.wall_hours},
+                {"step_core_s", cost.step_core_seconds},
+                {"cycle_step_core_s", cost.cycle_step_core_seconds},
+                {"rate_particle_steps_per_cpu_s", kLiggghtsRate},
+                {"cycle_step_overhead_particle_steps_per_rank", kLiggghtsCycleStepOverhead},
+                {"parts", cost_parts}}},
       {"files", files}};
   if (a.stage == "cycle")
     manifest["cycle"] = {{"meshes", deck.meshes},
@@ -115,10 +150,12 @@ void RunExport(const ExportArgs& a) {
   WriteFileAtomic(a.out + "/job.slurm", DeckSlurmJob(deck, cost));
   std::printf("burrow export liggghts: %s -> %s (%d grains, %s bed, stage %s)\n", a.scene.c_str(), a.out.c_str(),
               deck.particles, a.bed.empty() ? "LIGGGHTS-settled" : "burrow's", a.stage.c_str());
-  std::printf("  run:  cd %s && mpirun -np 2 liggghts -in in.burrow -echo none -screen /dev/null -log log.liggghts\n",
-              a.out.c_str());
-  std::printf("  cost: about %.3g core-hours (%lld settling steps estimated, %lld IP steps)\n", cost.core_hours,
+  std::printf("  run:  cd %s && mpirun -np 2 liggghts -in in.burrow -echo none -screen /dev/null -log log.liggghts%s\n",
+              a.out.c_str(), DeckRunVars(deck, cost).c_str());
+  std::printf("  cost: about %.3g core-hours (%lld settling steps estimated, %lld IP steps", cost.core_hours,
               static_cast<long long>(cost.settle_steps), static_cast<long long>(cost.ip_steps));
+  if (deck.cycle_chunk > 0) std::printf(", %lld cycle steps estimated", static_cast<long long>(cost.cycle_steps));
+  std::printf("); job.slurm: %d ranks, %.3g h (README.md)\n", cost.ranks, cost.wall_hours);
 }
 
 struct ImportArgs {

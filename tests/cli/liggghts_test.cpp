@@ -1,5 +1,6 @@
 // burrow export liggghts / import liggghts (docs/liggghts.md): bad input is one line, exit 2, no
-// output; the paper scene's deck holds the full-size bed, the meshes, README and job; a deck
+// output; the paper scene's deck holds the full-size bed, the meshes, README and job, and its cycle
+// deck the cycle's cost estimate; a deck
 // that inserts and settles its own bed, run with mpirun -np 2 for a bounded number of steps, is
 // imported with status not_settled (exit 3) and every grain inserted. The round trip against burrow's
 // DEM is liggghts_round_trip_test.cpp. The LIGGGHTS run is skipped (with a message) only when
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -142,6 +144,56 @@ TEST(LiggghtsCli, PaperSceneDeckHasTheFullSizeBedMeshesReadmeAndJob) {
   r = Burrow("export liggghts scenes/paper.toml --set dem.rotation=free --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(Text(out / "in.burrow").find("fix integrate all nve/sphere"), std::string::npos);
+  fs::remove_all(out);
+}
+
+// The full-size cycle deck (no LIGGGHTS run): the estimate has the peak test and the six stages, the
+// SE and TAE from the ROM of the study's scene with its calibrated set, the README's cost table a
+// row for each, the job the settling's -var and a time that covers the estimate.
+TEST(LiggghtsCli, PaperSceneCycleDeckHasTheCycleInItsCostReadmeAndJob) {
+  fs::path out = LiggghtsTempDir("paper_cycle");
+  auto r = Burrow("export liggghts scenes/paper.toml --stage cycle --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"in.burrow", "deck.json", "README.md", "job.slurm", "meshes/shaft_6.stl", "meshes/tip_6.stl"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  auto m = nlohmann::json::parse(std::ifstream(out / "deck.json"));
+  const auto& cost = m["cost"];
+  std::vector<std::string> names;
+  double hours = 0.0;
+  long long cycle = 0;
+  for (const auto& p : cost["parts"]) {
+    names.push_back(p["name"]);
+    EXPECT_GT(p["steps"].get<long long>(), 0) << p.dump();
+    hours += p["core_hours"].get<double>();
+    if (names.size() > 2) cycle += p["steps"].get<long long>();
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"settling", "initial penetration", "peak test", "SE", "TPO", "TAE", "SC",
+                                             "SR", "TAC"}));
+  EXPECT_EQ(cost["cycle_steps_estimate"].get<long long>(), cycle);
+  EXPECT_NEAR(cost["core_hours"].get<double>(), hours, 1e-9 * hours);
+  // the ROM gave SE and TAE their durations (the study's scene: 1 g, C1 ... C10 in the ROM)
+  EXPECT_GT(cost["parts"][3]["rom_seconds"].get<double>(), 0.0);
+  EXPECT_GT(cost["parts"][5]["rom_seconds"].get<double>(), 0.0);
+  EXPECT_GT(cost["cycle_step_core_s"].get<double>(), cost["step_core_s"].get<double>());
+  const std::string readme = Text(out / "README.md");
+  for (const char* row : {"| peak test |", "| SE |", "| TPO |", "| TAE |", "| SC |", "| SR |", "| TAC |"})
+    EXPECT_NE(readme.find(row), std::string::npos) << row;
+  EXPECT_NE(readme.find("wang2024.toml"), std::string::npos);  // the ROM ran with the study's calibrated set
+  EXPECT_NE(readme.find("burrow import liggghts " + out.string()), std::string::npos);
+  EXPECT_NE(readme.find("sbatch job.slurm"), std::string::npos);
+  // the settling needs more steps than dem.settle_max_steps: the run commands say so
+  const std::string vars = "-var settle_max_steps " + std::to_string(2 * cost["settle_steps_estimate"].get<long long>());
+  EXPECT_NE(readme.find("-log log.liggghts " + vars), std::string::npos);
+  const std::string job = Text(out / "job.slurm");
+  EXPECT_NE(job.find("srun liggghts -in in.burrow -echo none -screen /dev/null -log log.liggghts " + vars),
+            std::string::npos)
+      << job;
+  EXPECT_NE(job.find("#SBATCH --ntasks=" + cost["ranks"].dump() + "\n"), std::string::npos);
+  std::smatch t;
+  ASSERT_TRUE(std::regex_search(job, t, std::regex("#SBATCH --time=(\\d+):(\\d+):00")));
+  const double job_hours = std::stod(t[1]) + std::stod(t[2]) / 60.0;
+  EXPECT_GE(job_hours * cost["ranks"].get<int>(), cost["core_hours"].get<double>());
+  EXPECT_GE(job_hours + 1e-9, cost["wall_hours"].get<double>());
   fs::remove_all(out);
 }
 
