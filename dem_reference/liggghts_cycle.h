@@ -21,6 +21,10 @@
 // about a fifth of the force error, and the velocity falls to zero as the soil's force reaches F_app.
 // Between chunks the deck tests the stage's criteria (cycle_rules.h) on the chunk means and switches
 // stages, each switch a "burrow: stage NAME end CRITERION key value ..." line in the log.
+//
+// The cost probe: with the deck's index variable cycle_probe_chunks N > 0 the deck runs, after the
+// IP, N chunks of the peak test's expansion with every mesh, prints each chunk's loop time and the
+// time per step ("burrow: cycle probe ..."), and stops (liggghts_job.h, kLiggghtsCycleStepOverhead).
 #pragma once
 
 #include <array>
@@ -77,7 +81,8 @@ void ValidateLiggghtsCycle(const Scene& scene, int staves);
 
 /// The deck text from the probe's meshes on: the meshes placed with the cone point at ${z_start}
 /// (defined before), the IP to ip.depth at ip.velocity (forces.txt as for --stage ip), the peak test,
-/// the six stages, cycle.txt. Expects the variables `surface` and `z_start` and the physics defined.
+/// the six stages, cycle.txt; the cost probe. Expects the variables `surface`, `z_start` and
+/// `cycle_probe_chunks` and the physics defined.
 LiggghtsCycleDeck LiggghtsCycleText(const Scene& scene, const LiggghtsCycleInput& in);
 
 }  // namespace burrow::dem

@@ -148,7 +148,7 @@ std::string DeckReadme(const LiggghtsDeck& deck, const Scene& sc, const Liggghts
          "burrow's liggghts_job.h), so " << Fixed(cost.cycle_step_core_seconds * 1e3, 2) << " core-ms per step on "
       << cost.ranks << " ranks (" << Fixed(cost.cycle_step_core_seconds / cost.ranks * 1e3, 2)
       << " ms of wall time per step at full efficiency)."
-    << "\n\nThe stages' durations are not known before the run: **they are estimates**. SE and TAE (force "
+      << "\n\nThe stages' durations are not known before the run: **they are estimates**. SE and TAE (force "
          "control) from burrow's reduced-order model of this scene ("
       << cost.rom_source << ") times " << FormatValue(kRomDurationSafety)
       << " (the DEM's SE took up to twice the ROM's), in whole chunks, at most the timeout; TPO, SC, SR and TAC "
