@@ -21,8 +21,13 @@
 // about a fifth of the force error, and the velocity falls to zero as the soil's force reaches F_app.
 // Between chunks the deck tests the stage's criteria (cycle_rules.h) on the chunk means and switches
 // stages, each switch a "burrow: stage NAME end CRITERION key value ..." line in the log.
+//
+// The cost probe: with the deck's index variable cycle_probe_chunks N > 0 the deck runs, after the
+// IP, N chunks of the peak test's expansion with every mesh, prints each chunk's loop time and the
+// time per step ("burrow: cycle probe ..."), and stops (liggghts_job.h, kLiggghtsCycleStepOverhead).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -58,6 +63,15 @@ struct LiggghtsCycleDeck {
   long max_stage_chunks = 0;       ///< [-] dem.max_stage_time in chunks (timeout)
   double advance_limit = 0.0;      ///< [m] C4: cycle.advance_max cone diameters (AdvanceLimit)
   double neck_hidden = 0.0;        ///< [m] the neck's length inside the closed shaft (slides out in TPO)
+  /// [chunks] the peak test: out to dem.peak_expansion at cycle.peak_velocity and back, the last chunk
+  /// of each way landing on its end (exact; the alignment of the step to a whole chunk before it, at
+  /// most one chunk, not counted)
+  long peak_test_chunks = 0;
+  /// [chunks] the most chunks each stage (SE, TPO, TAE, SC, SR, TAC) can take in the deck: SE and TAE
+  /// (force control) the timeout; TPO, SC, SR and TAC move at a constant velocity to a limit they
+  /// cannot pass (the advance limit; the largest expansion, ER_max x the radius plus one chunk at the
+  /// servo's largest velocity), so the chunks to that limit, at most the timeout
+  std::array<long, 6> stage_max_chunks{};
 };
 
 /// Throws InputError (one line naming the key, its value and what is allowed) when the scene asks for
@@ -67,7 +81,8 @@ void ValidateLiggghtsCycle(const Scene& scene, int staves);
 
 /// The deck text from the probe's meshes on: the meshes placed with the cone point at ${z_start}
 /// (defined before), the IP to ip.depth at ip.velocity (forces.txt as for --stage ip), the peak test,
-/// the six stages, cycle.txt. Expects the variables `surface` and `z_start` and the physics defined.
+/// the six stages, cycle.txt; the cost probe. Expects the variables `surface`, `z_start` and
+/// `cycle_probe_chunks` and the physics defined.
 LiggghtsCycleDeck LiggghtsCycleText(const Scene& scene, const LiggghtsCycleInput& in);
 
 }  // namespace burrow::dem
