@@ -188,6 +188,12 @@ double TipShaftUnloadingStiffness(double G, double a, double h_T, double r, doub
   return 2.0 * M_PI * G * a * r * (inv_rho(s0) - inv_rho(s1) - inv_rho(s0 + h_T) + inv_rho(s1 + h_T));
 }
 
+double AnchorCurve::MeanShearModulus() const {
+  double G = 0.0;
+  for (const auto& pt : points_) G += pt.G * pt.weight / length();
+  return G;
+}
+
 AnchorCurve::~AnchorCurve() = default;
 AnchorCurve::AnchorCurve(AnchorCurve&&) noexcept = default;
 AnchorCurve& AnchorCurve::operator=(AnchorCurve&&) noexcept = default;

@@ -61,6 +61,8 @@ class AnchorCurve {
   double ER_table_max() const { return ER_max_; }
   double a0() const { return a0_; }
   double length() const { return z_bot_ - z_top_; }
+  /// [Pa] the shear modulus averaged over the anchor's length (its quadrature points)
+  double MeanShearModulus() const;
   /// [N] the limit of F as ER grows for the original area 2 pi a0 h (sum of capped limit pressures).
   double LimitForceOriginalArea() const;
   const std::vector<AnchorPoint>& points() const { return points_; }

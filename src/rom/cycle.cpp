@@ -624,17 +624,10 @@ class Integrator {
   long erk_steps_ = 0, erk_rhs_ = 0, erk_fails_ = 0;  // ERKStep's counters when last banked
 };
 
-// [Pa] the shear modulus averaged over an anchor's length
-double MeanShearModulus(const AnchorCurve& curve) {
-  double G = 0.0;
-  for (const auto& pt : curve.points()) G += pt.G * pt.weight / curve.length();
-  return G;
-}
-
 // mass, damping and unloading stiffness of an anchor wall from its curve
 void SetAnchorDynamics(Anchor& a, const Scene& s, double rho_b, double part_mass) {
   double h = a.curve->length();
-  double G_mean = MeanShearModulus(*a.curve), K = 0.0;
+  double G_mean = a.curve->MeanShearModulus(), K = 0.0;
   for (const auto& pt : a.curve->points()) K += 4.0 * M_PI * pt.G * pt.weight;  // dF/du of 2 pi a h (p0 + 2 G u / a0) at u = 0
   a.m = part_mass + s.rom.added_mass_factor * rho_b * M_PI * a.R0 * a.R0 * h;
   a.c = s.rom.damping_factor * 2.0 * M_PI * a.R0 * h * std::sqrt(G_mean * rho_b);
@@ -942,7 +935,7 @@ class CycleRun {
     SetAnchorDynamics(c_.tip, scene_, model_.rho_b, scene_.probe.density * M_PI * model_.g.R_c * model_.g.R_c * model_.g.h_T);
     // the held shaft loses what the tip anchor's expansion relieves at its wall (until the cycle ends)
     if (scene_.rom.tip_shaft_interaction == "elastic")
-      c_.k_TS = TipShaftUnloadingStiffness(MeanShearModulus(*c_.shaft.curve), model_.g.R_c, model_.g.h_T, model_.g.R_S,
+      c_.k_TS = TipShaftUnloadingStiffness(c_.shaft.curve->MeanShearModulus(), model_.g.R_c, model_.g.h_T, model_.g.R_S,
                                            model_.g.h_S, now.tip_top - now.shaft_bot);
     double F_T_target = TipAnchorTarget(Q_S_ref, Q_T_end, scene_.soil.friction);
     if (cycle == 1) out_.F_Tcyl_r_target = F_T_target;

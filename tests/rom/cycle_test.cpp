@@ -94,9 +94,7 @@ TEST(Cycle, HeldShaftLosesWhatTheTipAnchorRelievesInTAE) {
   EXPECT_EQ(tae.ER_T_end, none.stages[2].ER_T_end);  // the tip anchor does not feel the shaft's force
   const ProbeGeometry g = MakeProbeGeometry(s.probe);
   const AnchorCurve shaft = ShaftAnchorAtInstallDepth(s);
-  double G = 0.0;
-  for (const auto& pt : shaft.points()) G += pt.G * pt.weight / shaft.length();
-  const double k = TipShaftUnloadingStiffness(G, g.R_c, g.h_T, g.R_S, g.h_S, g.h_N + tae.tip_advance);
+  const double k = TipShaftUnloadingStiffness(shaft.MeanShearModulus(), g.R_c, g.h_T, g.R_S, g.h_S, g.h_N + tae.tip_advance);
   const double drop = none.stages[2].F_S_r_end - tae.F_S_r_end;
   EXPECT_GT(drop, 0.0);
   EXPECT_NEAR(drop, k * tae.ER_T_end * g.R_c, 1e-6 * none.stages[2].F_S_r_end);
