@@ -33,8 +33,8 @@ DemCycleMachine::DemCycleMachine(const DemCycleSetup& setup, double surface, dou
 
 double DemCycleMachine::OscillationVelocity(double t_in_stage) const {
   const CycleSpec& cy = setup_.cycle;
-  const double period = cy.oscillation_left + cy.oscillation_right + cy.oscillation_back;
-  if (cy.oscillation_velocity <= 0.0 || period <= 0.0) return 0.0;
+  const double period = OscillationPeriod(cy);
+  if (period <= 0.0) return 0.0;
   double tau = std::fmod(t_in_stage, period);
   if (tau < cy.oscillation_left) return -cy.oscillation_velocity;                          // to the left
   if (tau < cy.oscillation_left + cy.oscillation_right) return cy.oscillation_velocity;  // to the right
@@ -88,6 +88,8 @@ void DemCycleMachine::Begin(Stage s) {
       break;
     case Stage::TPO: {
       probe_.SetShaftServo(Servo(true, F_S_target_));
+      qt_period_ = PeriodMean{};
+      qt_period_.period = OscillationPeriod(cy);
       r.v_cone = -cy.tip_velocity;
       r.v_x = OscillationVelocity(0.0);
       probe_.SetRates(r);
@@ -123,7 +125,7 @@ void DemCycleMachine::Begin(Stage s) {
 void DemCycleMachine::Close(StageEnd end) {
   const ProbePose& p = probe_.pose();
   const StageSnapshot now{t_ - t0_, p.u_S, p.u_T, works_.total()};
-  records_.push_back(MakeStageRecord(stage_, 1, end, stage_start_, now, StageLoads{f_.F_S, f_.F_T, f_.Q_T}, tip_advance(),
+  records_.push_back(MakeStageRecord(stage_, 1, end, stage_start_, now, StageLoads{f_.F_S, f_.F_T, TipResistance()}, tip_advance(),
                                      shaft_advance(), setup_.dims.shaft_radius, setup_.dims.cone_radius));
   if (!IsCriterion(end) || stage_ == Stage::TAC || stage_ == setup_.last_stage) {
     finished_ = true;
@@ -138,6 +140,8 @@ void DemCycleMachine::Close(StageEnd end) {
   }
   Begin(Stage(int(stage_) + 1));
 }
+
+double DemCycleMachine::TipResistance() const { return qt_period_.period > 0.0 ? qt_period_.Mean() : f_.Q_T; }
 
 void DemCycleMachine::Fail(RunStatus status, const std::string& message) {
   status_ = status;
@@ -217,9 +221,11 @@ bool DemCycleMachine::Loads(double t, double dt, const std::vector<PartLoad>& lo
       r.v_cone = -cy.tip_velocity;
       r.v_x = OscillationVelocity(t - t_stage_);
       probe_.SetRates(r);
+      // C3 on the filtered Q_T, or with the cone oscillating on its mean when a period completes
+      const bool test_C3 = qt_period_.period > 0.0 ? qt_period_.Add(Q_T, dt) : true;
       if (ER_S > cy.ER_S_max) Close(StageEnd::C2);
       else if (tip_advance() >= AdvanceLimit(cy, 2.0 * setup_.dims.cone_radius)) Close(StageEnd::C4);
-      else if (ShaftPushMargin(setup_.probe_friction, f_.F_S, f_.Q_T) < 0.0) Close(StageEnd::C3);
+      else if (test_C3 && ShaftPushMargin(setup_.probe_friction, f_.F_S, TipResistance()) < 0.0) Close(StageEnd::C3);
       break;
     }
     case Stage::TAE:
@@ -259,7 +265,7 @@ bool DemCycleMachine::Fields(Io& io, Self& m) {
          io.Field(m.stage_) && io.Field(m.t_stage_) && io.Field(m.f_) && io.Field(m.filter_started_) &&
          io.Field(m.slot_shaft_) && io.Field(m.slot_tip_) && io.Field(m.slot_cone_) && io.Field(m.increment_) &&
          io.Field(m.inc_) && io.Field(m.settling_) && io.Field(m.F_S_target_) && io.Field(m.F_T_target_) &&
-         io.Field(m.tip_held_at_limit_) && io.Field(m.works_) && io.Field(m.stage_start_) && io.Field(m.records_) &&
+         io.Field(m.tip_held_at_limit_) && io.Field(m.qt_period_) && io.Field(m.works_) && io.Field(m.stage_start_) && io.Field(m.records_) &&
          io.Field(m.samples_) && io.Field(m.steps_) && io.Field(m.finished_) && io.Field(m.status_) &&
          io.Field(m.message_);
 }

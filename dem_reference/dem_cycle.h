@@ -10,7 +10,8 @@
 //        settled), C2 (ER_S > ER_S_max).
 //   TPO  tip, neck and cone pushed down at cycle.tip_velocity, the cone point oscillating laterally
 //        (cycle.oscillation_*), the shaft's servo holding F_S,r,target. Ends: C2, C3 (mu_p F_S,r <
-//        Q_T), C4 (tip advance >= cycle.advance_max cone diameters).
+//        Q_T; with the oscillation, Q_T's mean over each completed period, tested as it completes:
+//        PeriodMean), C4 (tip advance >= cycle.advance_max cone diameters).
 //   TAE  shaft held; tip anchor under force control in increments to
 //        F_Tcyl,r,target = (Q_S,max of the IP + Q_T at the end of TPO) / soil.friction. Ends: C5, C6.
 //   SC   shaft contracts at cycle.contraction_velocity to its original radius (C7); the tip anchor's
@@ -19,7 +20,7 @@
 //        C9 (soil.friction F_Tcyl,r < Q_S) is a failure, "anchor_slip".
 //   TAC  tip anchor contracts at cycle.contraction_velocity to its original radius (C10).
 // Criteria on forces use the loads low-pass filtered over `filter_time` (grain-scale noise; the
-// stage table reports the filtered values). Works as the ROM books them (eqs. 1-6, magnitudes of
+// stage table reports the filtered values; TPO's Q_T at its end is the one C3 tests). Works as the ROM books them (eqs. 1-6, magnitudes of
 // the power of each motion): W_SE = int |F_S,r v_S| in SE and TPO, W_TP = int |Q_T v_p|,
 // W_TO = int |F_x v_x| in TPO, W_TAE = int |F_Tcyl,r v_T| in TAE, SC, SR, W_SC = int |F_S,r v_S| in SC,
 // W_SR = int |Q_S v_r|, W_TAC = int |F_Tcyl,r v_T| in TAC.
@@ -100,6 +101,9 @@ class DemCycleMachine : public ProbeDriver {
   bool StartIncrements(bool shaft);
   void NextIncrement(bool shaft);
   double OscillationVelocity(double t_in_stage) const;
+  /// [N] the Q_T that C3 and the tip target use: the filtered one, or its mean over the last
+  /// completed oscillation period (PeriodMean)
+  double TipResistance() const;
 
   DemCycleSetup setup_;
   ProbeController probe_;
@@ -115,6 +119,7 @@ class DemCycleMachine : public ProbeDriver {
   IncrementSettling settling_;
   double F_S_target_ = 0.0, F_T_target_ = 0.0;
   bool tip_held_at_limit_ = false;
+  PeriodMean qt_period_;  ///< Q_T over the oscillation's periods in TPO (period 0: no oscillation)
   // stage bookkeeping
   Works works_;
   StageSnapshot stage_start_;

@@ -186,8 +186,8 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
   d << "# radial velocities [m/s]: kinematic (kin_) plus the force servo (srv_), both constant over a chunk\n"
     << "variable vr_S equal v_kin_S+v_srv_S\nvariable vr_T equal v_kin_T+v_srv_T\n"
     << "variable vz_S equal v_vz_sh\nvariable vz_T equal v_vz_tip\nvariable zero equal 0\n";
-  const double period = cy.oscillation_left + cy.oscillation_right + cy.oscillation_back;
-  const bool oscillates = cy.oscillation_velocity > 0.0 && period > 0.0;
+  const double period = OscillationPeriod(cy);
+  const bool oscillates = period > 0.0;
   if (oscillates) {
     // the cone point's lateral velocity in TPO: -v for oscillation_left, +v for oscillation_right,
     // -v for oscillation_back, repeated (DemCycleMachine::OscillationVelocity), every step
@@ -328,10 +328,11 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
       t += std::string("variable ") + w + " equal $(v_" + w + "+" + power(motion) + "*" + TC + ")\n";
     return t + "variable W_tot equal $(v_W_SE+v_W_TP+v_W_TO+v_W_TAE+v_W_SC+v_W_SR+v_W_TAC)\n";
   };
-  auto stage_end = [&](const char* name) {
+  // (Q_T: the variable the stage record reports; TPO's is the one C3 tests, QT_end)
+  auto stage_end = [&](const char* name, const std::string& Q_T = "mQ_T") {
     return std::string("label ") + name + "_end\nprint \"burrow: stage " + name +
            " end ${end} step $(step) t $((step-v_cycle_step0)*" + DT +
-           ") u_S ${u_S} u_T ${u_T} F_S_r ${mF_S} F_Tcyl_r ${mF_T} Q_T ${mQ_T} Q_S ${mQ_S} tip_advance ${adv_T}"
+           ") u_S ${u_S} u_T ${u_T} F_S_r ${mF_S} F_Tcyl_r ${mF_T} Q_T ${" + Q_T + "} Q_S ${mQ_S} tip_advance ${adv_T}"
            " shaft_advance ${adv_S} W_tot ${W_tot} W_SE ${W_SE} W_TP ${W_TP} W_TO ${W_TO} W_TAE ${W_TAE} W_SC ${W_SC}"
            " W_SR ${W_SR} W_TAC ${W_TAC}\"\n"
            "if \"$(v_fail) == 1\" then \"jump SELF cycle_stop\"\n";
@@ -404,20 +405,37 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
 
   // ---- TPO
   const std::string lim = N(out.advance_limit), vp = N(cy.tip_velocity);
+  // C3 and the tip target's Q_T (PeriodMean): oscillating, the mean of the chunks' Q_T over each
+  // completed period, C3 tested as one completes; otherwise the chunk's mean at every chunk
+  const std::string mu_p = N(sc.probe.friction);
+  std::string C3, QT_end;
+  if (oscillates) {
+    const std::string P = N(period);
+    C3 = "variable qsum equal $(v_qsum+v_mQ_T*" + TC + ")\nvariable qtime equal $(v_qtime+" + TC + ")\n" +
+         "variable qdone equal $(v_qtime>=" + P + "-0.5*" + TC + ")\n" +
+         "if \"$(v_qdone) == 1\" then \"variable qmean equal $(v_qsum/v_qtime)\" \"variable qfull equal 1\" "
+         "\"variable qsum equal 0\" \"variable qtime equal 0\"\n" +
+         "if \"$(v_qdone==1&&" + mu_p + "*v_mF_S-v_qmean<0) == 1\" then \"variable end string C3\" \"jump SELF TPO_end\"\n";
+    QT_end = "if \"$(v_qfull) == 1\" then \"variable QT_end equal ${qmean}\" elif \"$(v_qtime>0) == 1\" "
+             "\"variable QT_end equal $(v_qsum/v_qtime)\" else \"variable QT_end equal ${mQ_T}\"\n";
+  } else {
+    C3 = "if \"$(" + mu_p + "*v_mF_S-v_mQ_T<0) == 1\" then \"variable end string C3\" \"jump SELF TPO_end\"\n";
+    QT_end = "variable QT_end equal ${mQ_T}\n";
+  }
   d << "\n# ---- TPO: neck, tip anchor and cone down at cycle.tip_velocity = " << vp
     << " m/s, the cone oscillating; the shaft's servo\n# holds F_S,r,target; C2, C4 (tip advance " << lim
     << " m = cycle.advance_max cone diameters), C3 (mu_p F_S,r < Q_T)\n"
     << begin(2, "TPO") << "variable Fapp_S equal ${F_S_target}\nvariable ctl_S equal 1\n"
     << "variable osc equal " << (oscillates ? 1 : 0) << "\nvariable osc_step0 equal $(step)\n"
+    << "variable qsum equal 0\nvariable qtime equal 0\nvariable qmean equal 0\nvariable qfull equal 0\n"
     << "label TPO_loop\nvariable vz_tip equal $(0-(" << Pick("(" + lim + "-v_adv_T)>=" + vp + "*" + TC, vp,
                                                               "(" + lim + "-v_adv_T)/" + TC)
     << "))\n" << run << update << book({{"W_SE", 'S'}, {"W_TP", 'P'}, {"W_TO", 'L'}})
     << "if \"$(v_u_S/" << N(R_S) << ">" << N(cy.ER_S_max) << ") == 1\" then \"variable end string C2\" \"jump SELF TPO_end\"\n"
     << "if \"$(v_adv_T>=" << lim << "*(1-1e-9)) == 1\" then \"variable end string C4\" \"jump SELF TPO_end\"\n"
-    << "if \"$(" << N(sc.probe.friction) << "*v_mF_S-v_mQ_T<0) == 1\" then \"variable end string C3\" \"jump SELF TPO_end\"\n"
-    << timeout << "TPO_end\"\njump SELF TPO_loop\n"
-    << "label TPO_end\nvariable vz_tip equal 0\nvariable osc equal 0\nvariable ctl_S equal 0\n"
-    << stage_end("TPO") << "variable QT_end equal ${mQ_T}\n"
+    << C3 << timeout << "TPO_end\"\njump SELF TPO_loop\n"
+    << "label TPO_end\nvariable vz_tip equal 0\nvariable osc equal 0\nvariable ctl_S equal 0\n" << QT_end
+    << stage_end("TPO", "QT_end").substr(std::string("label TPO_end\n").size())
     << "if \"$(v_adv_T<" << N(1e-3 * 2.0 * R_c) << ") == 1\" then \"variable end string no_advance\" \"jump SELF cycle_stop\"\n";
 
   // ---- TAE

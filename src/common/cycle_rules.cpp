@@ -23,6 +23,22 @@ bool IncrementSettling::Sample(double v, double settle_velocity) {
 
 double AdvanceLimit(const CycleSpec& cycle, double cone_diameter) { return cycle.advance_max * cone_diameter; }
 
+double OscillationPeriod(const CycleSpec& cycle) {
+  if (!(cycle.oscillation_velocity > 0.0)) return 0.0;
+  return cycle.oscillation_left + cycle.oscillation_right + cycle.oscillation_back;
+}
+
+bool PeriodMean::Add(double x, double dt) {
+  BURROW_ASSERT(period > 0.0, "PeriodMean needs a period > 0");
+  sum += x * dt;
+  time += dt;
+  if (time < period - 0.5 * dt) return false;
+  last = sum / time;
+  complete = true;
+  sum = time = 0.0;
+  return true;
+}
+
 bool NoAdvance(double tip_advance, double cone_diameter) { return tip_advance < 1e-3 * cone_diameter; }
 
 bool AtExpansionLimit(double ER, double ER_max) { return ER >= ER_max * (1.0 - 1e-9); }

@@ -58,6 +58,31 @@ struct IncrementSettling {
 /// [m] C4's limit on the tip advance in TPO: cycle.advance_max cone diameters.
 double AdvanceLimit(const CycleSpec& cycle, double cone_diameter);
 
+/// [s] the period of the cone's oscillation in TPO (cycle.oscillation_left + right + back); 0 when
+/// the tip does not oscillate (cycle.oscillation_velocity 0).
+double OscillationPeriod(const CycleSpec& cycle);
+
+/// The tip resistance Q_T that C3 and the tip anchor's target use while the cone oscillates: its
+/// mean over the last completed oscillation period. The shaft anchor has to carry the tip's
+/// resistance as it is sustained, not a spike of one phase of the oscillation: in the DEM, with
+/// about five grains across the cone, Q_T peaks at 5-10 x its period mean as the tilting cone
+/// crosses the axis (docs/dem_reference.md, "The tip's resistance over an oscillation period").
+/// The ROM's Q_T is this mean by construction (its oscillation models give the resistance of the
+/// steady oscillation, a function of the advance), so it tests C3 continuously; the DEM and the
+/// LIGGGHTS deck measure the mean and test C3 when a period completes.
+struct PeriodMean {
+  double period = 0.0;  ///< [s] OscillationPeriod, > 0
+  double sum = 0.0;     ///< [N s] int Q_T dt over the period under way
+  double time = 0.0;    ///< [s] of the period under way
+  double last = 0.0;    ///< [N] mean of the last completed period
+  bool complete = false;  ///< a period has completed
+
+  /// adds the sample x [N] held over dt [s]; true when it completes a period (within half a step)
+  bool Add(double x, double dt);
+  /// [N] the last completed period's mean; before the first completes, the mean so far
+  double Mean() const { return complete ? last : time > 0.0 ? sum / time : 0.0; }
+};
+
 /// [N] C3's margin: the shaft anchor's capacity to push the tip, mu_p F_S,r - Q_T (C3 when < 0).
 inline double ShaftPushMargin(double probe_friction, double F_S_r, double Q_T) { return probe_friction * F_S_r - Q_T; }
 

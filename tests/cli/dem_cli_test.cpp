@@ -226,6 +226,11 @@ const char* const kTinyProbeScene =
     "[probe]\ncone_diameter = 0.006\nshaft_diameter = 0.0065\nshaft_length = 0.005\n"
     "neck_length = 0.001\ntip_length = 0.005\n[ip]\ndepth = 0.018\nvelocity = 0.4\n";
 
+// the cone's oscillation scaled to the 6 mm cone (as scenes/liggghts_cycle.toml: periods of 8 ms)
+const std::string kTinyOscillation =
+    " --set cycle.oscillation_velocity=0.05 --set cycle.oscillation_left=0.002"
+    " --set cycle.oscillation_right=0.004 --set cycle.oscillation_back=0.002";
+
 // the initial-penetration stage: the probe pushed into the tiny bed writes Q_T and Q_S against depth
 TEST(DemCli, IpStageWritesForcesAgainstDepth) {
   fs::path dir = TempDir("tiny_ip");
@@ -274,7 +279,7 @@ TEST(DemCli, CycleStageWritesTheStageTableAndSummary) {
   std::ofstream(scene) << kTinyProbeScene;
   // the peak test to ER_S 0.25 without the steadiness test: grains 2/3 of the shaft's diameter leave
   // its force at noise level (flat) until ER_S 0.1, which that test would take for the peak
-  const std::string sets = " --set ip.install=wished_in_place --set cycle.advance_max=0.3"
+  const std::string sets = " --set ip.install=wished_in_place --set cycle.advance_max=0.3" + kTinyOscillation +
                            " --set dem.peak_expansion=0.25 --set dem.peak_steady_rise=0";
   auto r = Burrow("dem " + scene.string() + " --cache-dir " + cache.string() + " --threads 1 --no-plots --stage cycle" +
                   sets + " --out " + out.string());

@@ -221,8 +221,11 @@ std::string FirstDifferentLine(const std::string& a, const std::string& b) {
 // running long enough to be interrupted in it.
 TEST(Interrupt, DemCycleWritesACheckpointAndResumesToTheUninterruptedCycle) {
   TinyScene t = MakeTiny("dem_cycle_resume");
+  // (the oscillation scaled to the 6 mm cone, as scenes/liggghts_cycle.toml: periods of 8 ms)
   const std::string cycle = t.base + " --stage cycle --set ip.install=wished_in_place --set cycle.advance_max=0.3"
-                                     " --set cycle.contraction_velocity=0.005";
+                                     " --set cycle.contraction_velocity=0.005 --set cycle.oscillation_velocity=0.05"
+                                     " --set cycle.oscillation_left=0.002 --set cycle.oscillation_right=0.004"
+                                     " --set cycle.oscillation_back=0.002";
   // the bed's and the installed probe's caches first: both runs below take them from there
   auto fill = Burrow(t.base + " --stage se --set ip.install=wished_in_place --out " + (t.dir / "se").string());
   ASSERT_EQ(fill.status, 0) << fill.err;

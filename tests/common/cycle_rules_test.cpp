@@ -72,6 +72,34 @@ TEST(CycleRules, CriteriaMargins) {
   EXPECT_FALSE(AtExpansionLimit(0.499, 0.5));
 }
 
+TEST(CycleRules, TheTipResistanceOfAnOscillationIsItsMeanOverEachCompletedPeriod) {
+  CycleSpec cy;
+  cy.oscillation_velocity = 0.8;
+  cy.oscillation_left = 0.025, cy.oscillation_right = 0.05, cy.oscillation_back = 0.025;
+  EXPECT_DOUBLE_EQ(OscillationPeriod(cy), 0.1);
+  cy.oscillation_velocity = 0.0;
+  EXPECT_EQ(OscillationPeriod(cy), 0.0);  // no oscillation, no period
+  PeriodMean m;
+  m.period = 0.1;
+  // Q_T = 10 N with a 2 ms spike of 500 N in each period of 1000 steps of 0.1 ms
+  int completed = 0;
+  for (int k = 0; k < 2500; ++k) {
+    const double x = (k % 1000 >= 450 && k % 1000 < 470) ? 500.0 : 10.0;
+    if (m.Add(x, 1e-4)) {
+      ++completed;
+      EXPECT_EQ(k % 1000, 999) << "a period completes on its last step";
+      EXPECT_NEAR(m.Mean(), 10.0 + 0.02 * 490.0, 1e-9);
+    }
+  }
+  EXPECT_EQ(completed, 2);
+  EXPECT_NEAR(m.Mean(), 19.8, 1e-9);  // the half period under way does not count yet
+  PeriodMean first;
+  first.period = 0.1;
+  first.Add(4.0, 0.01), first.Add(8.0, 0.03);
+  EXPECT_FALSE(first.complete);
+  EXPECT_DOUBLE_EQ(first.Mean(), 7.0);  // before a period completes: the mean so far
+}
+
 TEST(CycleRules, StageRecordFromTwoSnapshots) {
   StageSnapshot start{1.0, 0.001, 0.0, 10.0}, now{1.5, 0.003, 0.0005, 12.5};
   StageRecord r = MakeStageRecord(Stage::TPO, 2, StageEnd::C4, start, now, StageLoads{900.0, 50.0, 300.0}, 0.03,

@@ -23,6 +23,7 @@ struct Script {
   double dQT_dz = 20.0;             // [N/m] Q_T per metre of tip advance
   double Q_S = 0.5;                 // [N] shaft resistance in SR
   double F_x = 0.3;                 // [N] lateral cone force magnitude
+  double spike = 0.0;               // [N] added to Q_T for 2 ms of each 0.1 s of TPO (from 45 ms on)
 };
 
 DemCycleSetup ScriptedSetup() {
@@ -96,8 +97,10 @@ ScriptRun RunScript(const DemCycleSetup& setup, const Script& sc, double dt = 1e
     ASSERT_TRUE(machine->Restore(in) && in.AtEnd());
     ++r.restores;
   };
+  double t_tpo = -1.0;  // [s] when TPO began
   auto evaluate = [&]() {
     DemCycleMachine& m = *machine;
+    if (m.stage() == Stage::TPO && t_tpo < 0.0) t_tpo = t;
     const ProbePose& p = m.probe().pose();
     loads.assign(m.probe().parts().size(), PartLoad{});
     const int S = m.probe().Slot(ProbePartKind::Shaft), T = m.probe().Slot(ProbePartKind::Tip),
@@ -106,6 +109,10 @@ ScriptRun RunScript(const DemCycleSetup& setup, const Script& sc, double dt = 1e
     loads[size_t(T)].f_radial = sc.F0_T + sc.k_T * p.u_T;
     const double advance = setup.pose0.z_cone_point - p.z_cone_point;
     loads[size_t(T)].fz = m.stage() == Stage::TPO ? sc.dQT_dz * advance : 0.0;
+    if (m.stage() == Stage::TPO) {
+      const double phase = std::fmod(t - t_tpo, 0.1);
+      if (phase >= 0.045 && phase < 0.047) loads[size_t(T)].fz += sc.spike;
+    }
     loads[size_t(S)].fz = m.stage() == Stage::SR ? sc.Q_S : 0.0;
     loads[size_t(C)].fx = m.stage() == Stage::TPO ? sc.F_x : 0.0;
     for (PartLoad& l : loads) l.power = 1e-3 * l.f_radial;  // (the parts' work)
@@ -201,9 +208,10 @@ TEST(DemCycleMachine, WholeCycleEndsOnTheScriptedCriteria) {
   EXPECT_NEAR(r.stages[1].tip_advance, 0.0356, 0.05 * 1e-5 * 2);
   EXPECT_NEAR(r.stages[1].t_end - r.stages[1].t_start, 0.0356 / 0.05, 1e-4);
   EXPECT_NEAR(r.stages[1].F_S_r_end, 16.0, 0.2);
-  EXPECT_NEAR(r.stages[1].Q_T_end, sc.dQT_dz * 0.0356, 1e-3);
+  // Q_T at the end: its mean over the last completed oscillation period, 0.6-0.7 s (advance 30-35 mm)
+  EXPECT_NEAR(r.stages[1].Q_T_end, sc.dQT_dz * 0.0325, 1e-3);
   // TAE target (Q_S,max + Q_T end) / mu
-  EXPECT_NEAR(r.F_T_target, (0.5 + sc.dQT_dz * 0.0356) / 0.275, 1e-3);
+  EXPECT_NEAR(r.F_T_target, (0.5 + sc.dQT_dz * 0.0325) / 0.275, 1e-2);
   EXPECT_NEAR(r.stages[2].F_Tcyl_r_end, r.F_T_target, 0.1);
   // SC and TAC back to the original radii, SR as far as the tip went
   EXPECT_NEAR(r.stages[3].ER_S_end, 0.0, 1e-4);
@@ -227,11 +235,40 @@ TEST(DemCycleMachine, TipResistanceBeyondTheShaftAnchorEndsTpoOnC3) {
   DemCycleSetup setup = ScriptedSetup();
   Script sc;
   sc.dQT_dz = 300.0;  // mu_p F_S = 0.35 x 16 = 5.6 N is reached at 18.7 mm
+  // without oscillation C3 tests the (filtered) Q_T at every step
+  setup.cycle.oscillation_velocity = 0.0;
   ScriptRun r = RunScript(setup, sc);
   ASSERT_GE(r.stages.size(), 2u) << Ends(r);
   EXPECT_EQ(r.stages[1].end, StageEnd::C3) << Ends(r);
   EXPECT_NEAR(r.stages[1].tip_advance, 0.35 * r.stages[1].F_S_r_end / 300.0, 2e-4);
   EXPECT_EQ(r.status, RunStatus::Ok) << Ends(r);
+  // oscillating, C3 tests Q_T's mean as each 0.1 s period completes: the mean of the period
+  // ending at 0.5 s (Q_T at 22.5 mm, 6.75 N) is the first above 5.6 N (that ending at 0.4 s: 5.25 N)
+  setup.cycle.oscillation_velocity = 0.8;
+  r = RunScript(setup, sc);
+  ASSERT_GE(r.stages.size(), 2u) << Ends(r);
+  EXPECT_EQ(r.stages[1].end, StageEnd::C3) << Ends(r);
+  EXPECT_NEAR(r.stages[1].tip_advance, 0.025, 1e-4);
+  EXPECT_NEAR(r.stages[1].Q_T_end, 300.0 * 0.0225, 0.02);
+  EXPECT_NEAR(r.F_T_target, (0.5 + 300.0 * 0.0225) / 0.275, 0.1);
+}
+
+TEST(DemCycleMachine, ASpikeInOnePhaseOfTheOscillationCountsByItsShareOfThePeriod) {
+  DemCycleSetup setup = ScriptedSetup();
+  Script sc;
+  sc.spike = 40.0;  // 2 ms of 40 N in every 0.1 s: 0.8 N of the period's mean, 7 x mu_p F_S = 5.6 N
+  ScriptRun r = RunScript(setup, sc);
+  ASSERT_EQ(r.status, RunStatus::Ok) << Ends(r);
+  EXPECT_EQ(Ends(r), "SE:C1 TPO:C4 TAE:C5 SC:C7 SR:C8 TAC:C10 ");
+  // the target carries the last completed period's mean, the ramp's 0.65 N and the spike's 0.8 N
+  EXPECT_NEAR(r.stages[1].Q_T_end, sc.dQT_dz * 0.0325 + 0.8, 2e-3);
+  EXPECT_NEAR(r.F_T_target, (0.5 + sc.dQT_dz * 0.0325 + 0.8) / 0.275, 1e-2);
+  // tested on every step, the spikes end TPO at the first one (45 ms)
+  setup.cycle.oscillation_velocity = 0.0;
+  r = RunScript(setup, sc);
+  ASSERT_GE(r.stages.size(), 2u) << Ends(r);
+  EXPECT_EQ(r.stages[1].end, StageEnd::C3) << Ends(r);
+  EXPECT_NEAR(r.stages[1].t_end - r.stages[1].t_start, 0.045, 1e-4);
 }
 
 TEST(DemCycleMachine, SoftShaftSoilEndsSeOnC2AndTheTipCannotAdvance) {

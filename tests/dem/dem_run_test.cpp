@@ -125,7 +125,10 @@ TEST_F(DemRunTest, StopInTheIpWithTheCachedBedSaysInterrupted) {
 // time-series spacing that does not divide the chunk (the machine's step count carries over) and a
 // porosity tolerance no bed meets (the bed's status, porosity_off_target, carries over too).
 
+// (the oscillation scaled to the 6 mm cone, as scenes/liggghts_cycle.toml: periods of 8 ms)
 const std::vector<std::string> kCycleSets = {"ip.install=wished_in_place", "cycle.advance_max=0.3",
+                                             "cycle.oscillation_velocity=0.05", "cycle.oscillation_left=0.002",
+                                             "cycle.oscillation_right=0.004", "cycle.oscillation_back=0.002",
                                              "dem.freeze_distance=0.002", "dem.checkpoint_every=2000",
                                              "dem.record_every=30", "dem.porosity_tolerance=1e-9",
                                              // the peak test to ER_S 0.25: SE then spans several chunks

@@ -202,7 +202,10 @@ TEST(LiggghtsCycleDeck, StagesCriteriaRulesAndVariableOrder) {
   EXPECT_NE(d.find("variable F_S_target equal $(" + FormatValue(cy.target_fraction) + "*v_Fpk)"), std::string::npos);
   // TipAnchorTarget: (Q_S,max + Q_T at the end of TPO) / soil.friction
   EXPECT_NE(d.find("variable F_T_target equal $((v_QSmax+v_QT_end)/" + FormatValue(0.27) + ")"), std::string::npos);
-  EXPECT_NE(d.find("$(" + FormatValue(0.3) + "*v_mF_S-v_mQ_T<0)"), std::string::npos);   // C3, mu_p
+  // C3, mu_p, on Q_T's mean over each completed period of the oscillation (PeriodMean)
+  EXPECT_NE(d.find("$(v_qdone==1&&" + FormatValue(0.3) + "*v_mF_S-v_qmean<0)"), std::string::npos);
+  EXPECT_NE(d.find("variable qdone equal $(v_qtime>=" + FormatValue(OscillationPeriod(cy)) + "-0.5*"), std::string::npos);
+  EXPECT_NE(d.find("Q_T ${QT_end} Q_S"), std::string::npos);  // TPO's record: the Q_T C3 tests
   EXPECT_NE(d.find("$(" + FormatValue(0.27) + "*v_mF_T-v_mQ_S<0)"), std::string::npos);  // C9, mu
   // IncrementSettling on the chunk velocity; the increments of ForceIncrements
   EXPECT_NE(d.find("$(v_nsamp>=" + std::to_string(IncrementSettling::kMinSteps) + "&&v_vch<" +
