@@ -5,6 +5,15 @@
 #   bash scripts/dem_reference_set.sh N1/s1 N15/s2  # these members (a finished one is run again)
 #   bash scripts/dem_reference_set.sh --list        # the members, in schedule order, and their state
 #                                                   # (a running member's latest status: <run>/progress.txt)
+#   bash scripts/dem_reference_set.sh --save        # after stopping the runs (SIGTERM to `burrow dem`):
+#                                                   # the unfinished members' checkpoints and the packings'
+#                                                   # assemblies into the repository, to commit
+# Machines do not keep out/ or the cache from one session to the next: --save puts each unfinished
+# member (its checkpoint, gzipped, with its provenance and logs) in data/dem/reference/unfinished/
+# <tag>/ and each packing's deposited 1 g assembly (1-2 core-hours to make) in data/dem/reference/
+# assemblies/. A run restores both when out/ or the cache lacks them; a finished member's unfinished
+# copy is removed. A finished member whose folder holds superseded.md (the rules changed since it
+# ran: the file says how) runs again, and its new run replaces the folder.
 # A member runs in out/reference_runs/<tag>/ and, once finished, moves whole to
 # data/dem/reference/<tag>/: summary.json, timeseries.csv, peak_test.csv, bed_report.json,
 # stress_profile.csv, scene.toml, provenance.json (command, commit, the binary's SHA-256, wall time
@@ -23,6 +32,9 @@ JOBS=${JOBS:-2}
 SCENE=scenes/dem_reference.toml
 DATA=data/dem/reference
 WORK=out/reference_runs
+SAVED=$DATA/unfinished
+ASSEMBLIES=$DATA/assemblies
+CACHE=${BURROW_CACHE_DIR:-$HOME/.cache/burrow/beds}
 [ -x "$BURROW" ] || { echo "dem_reference_set: $BURROW not found: build first (bash scripts/main.sh)" >&2; exit 2; }
 
 # tag -> arguments; the order is the schedule (the held-out and check members after the ensembles)
@@ -79,15 +91,65 @@ add "N1/G0.4_translate_s1" "$G04 --set probe.cone_motion=translate"
 list() {
   for t in "${ORDER[@]}"; do
     local state="to run"
+    [ -d "$SAVED/$t" ] && state="saved unfinished ($SAVED/$t)"
     [ -d "$WORK/$t" ] && state="started ($(ls "$WORK/$t" | grep -c checkpoint || true) checkpoint files)"
     [ -f "$WORK/$t/progress.txt" ] && state="$state, at:$(cut -c9-70 "$WORK/$t/progress.txt")"
     [ -f "$DATA/$t/summary.json" ] && state="done: $(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" "$DATA/$t/summary.json")"
+    [ -f "$DATA/$t/superseded.md" ] && state="superseded, to run again${state#done}"
     printf '%-16s %-24s %s\n' "$t" "$state" "${ARGS[$t]}"
+  done
+}
+
+# the unfinished members and the packings' assemblies into the repository (checkpoints gzipped)
+save() {
+  local n=0 f tag
+  for f in "$WORK"/*/*/checkpoint*.bed; do
+    [ -f "$f" ] || continue
+    tag=${f#"$WORK"/}; tag=${tag%/*}
+    rm -rf "${SAVED:?}/$tag" && mkdir -p "$SAVED/$tag"
+    for g in "$WORK/$tag"/*; do
+      case $g in
+        *.bed) gzip -c "$g" > "$SAVED/$tag/$(basename "$g").gz" ;;
+        *) [ -f "$g" ] && cp "$g" "$SAVED/$tag/" ;;
+      esac
+    done
+    echo "dem_reference_set: saved $tag ($(du -sh "$SAVED/$tag" | cut -f1)) in $SAVED/$tag" >&2
+    n=$((n + 1))
+  done
+  # a deposited assembly is a cached bed without an equilibration record (<key>.json)
+  mkdir -p "$ASSEMBLIES"
+  for f in "$CACHE"/*.bed; do
+    [ -f "$f" ] && [ ! -f "${f%.bed}.json" ] || continue
+    [ -f "$ASSEMBLIES/$(basename "$f").gz" ] && continue
+    gzip -c "$f" > "$ASSEMBLIES/$(basename "$f").gz"
+    echo "dem_reference_set: saved the assembly $(basename "$f") in $ASSEMBLIES" >&2
+  done
+  echo "dem_reference_set: $n unfinished members saved; commit $SAVED and $ASSEMBLIES" >&2
+}
+
+# the saved assemblies into the cache, where it lacks them
+restore_assemblies() {
+  local f
+  mkdir -p "$CACHE"
+  for f in "$ASSEMBLIES"/*.bed.gz; do
+    [ -f "$f" ] || continue
+    [ -f "$CACHE/$(basename "${f%.gz}")" ] || gunzip -c "$f" > "$CACHE/$(basename "${f%.gz}")"
   done
 }
 
 run() {
   local tag=$1 out=$DATA/$1 tmp=$WORK/$1
+  # a member saved unfinished by another session continues from its saved checkpoint
+  if [ -d "$SAVED/$tag" ] && ! ls "$tmp"/checkpoint*.bed > /dev/null 2>&1; then
+    mkdir -p "$tmp"
+    for g in "$SAVED/$tag"/*; do
+      case $g in
+        *.bed.gz) gunzip -c "$g" > "$tmp/$(basename "${g%.gz}")" ;;
+        *) cp "$g" "$tmp/" ;;
+      esac
+    done
+    echo "dem_reference_set: $tag: restored from $SAVED/$tag" >&2
+  fi
   mkdir -p "$tmp"
   local resume=""
   ls "$tmp"/checkpoint*.bed > /dev/null 2>&1 && resume="--resume"
@@ -121,15 +183,17 @@ PY
   # 130: interrupted, resumable: the member stays in $WORK for the next run of the script
   if [ "$rc" = 130 ]; then echo "dem_reference_set: $tag: interrupted, resumes next time" >&2; return 0; fi
   rm -f "$tmp"/checkpoint*.bed
-  rm -rf "$tmp/vtk"
+  rm -rf "$tmp/vtk" "${SAVED:?}/$tag"
   rm -rf "$out" && mkdir -p "$(dirname "$out")" && mv "$tmp" "$out"   # a finished member replaces the old one whole
   echo "dem_reference_set: $tag: exit $rc, ${wall} s -> $out" >&2
 }
 
 case "${1:-}" in
   --list) list; exit 0 ;;
+  --save) save; exit 0 ;;
   --run-one) run "$2"; exit 0 ;;
 esac
+restore_assemblies
 todo=()
 if [ $# -gt 0 ]; then
   # the named members, in the order given (finished ones are run again)
@@ -138,7 +202,8 @@ if [ $# -gt 0 ]; then
     todo+=("$t")
   done
 else
-  for t in "${ORDER[@]}"; do [ -f "$DATA/$t/summary.json" ] || todo+=("$t"); done
+  # (a member whose rules changed since it ran has a superseded.md: it runs again)
+  for t in "${ORDER[@]}"; do [ -f "$DATA/$t/summary.json" ] && [ ! -f "$DATA/$t/superseded.md" ] || todo+=("$t"); done
   echo "dem_reference_set: ${#todo[@]} of ${#ORDER[@]} members to run" >&2
 fi
 [ ${#todo[@]} -eq 0 ] || printf '%s\n' "${todo[@]}" | xargs -P "$JOBS" -I{} bash "$0" --run-one {}
