@@ -408,14 +408,15 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
   // C3 and the tip target's Q_T (PeriodMean): oscillating, the mean of the chunks' Q_T over each
   // completed period, C3 tested as one completes; otherwise the chunk's mean at every chunk
   const std::string mu_p = N(sc.probe.friction);
-  std::string C3, QT_end;
+  // (the chunk joins the period's mean before C2 and C4 can end the stage: the last chunk counts)
+  std::string period_sum, C3, QT_end;
   if (oscillates) {
     const std::string P = N(period);
-    C3 = "variable qsum equal $(v_qsum+v_mQ_T*" + TC + ")\nvariable qtime equal $(v_qtime+" + TC + ")\n" +
-         "variable qdone equal $(v_qtime>=" + P + "-0.5*" + TC + ")\n" +
-         "if \"$(v_qdone) == 1\" then \"variable qmean equal $(v_qsum/v_qtime)\" \"variable qfull equal 1\" "
-         "\"variable qsum equal 0\" \"variable qtime equal 0\"\n" +
-         "if \"$(v_qdone==1&&" + mu_p + "*v_mF_S-v_qmean<0) == 1\" then \"variable end string C3\" \"jump SELF TPO_end\"\n";
+    period_sum = "variable qsum equal $(v_qsum+v_mQ_T*" + TC + ")\nvariable qtime equal $(v_qtime+" + TC + ")\n" +
+                 "variable qdone equal $(v_qtime>=" + P + "-0.5*" + TC + ")\n" +
+                 "if \"$(v_qdone) == 1\" then \"variable qmean equal $(v_qsum/v_qtime)\" \"variable qfull equal 1\" "
+                 "\"variable qsum equal 0\" \"variable qtime equal 0\"\n";
+    C3 = "if \"$(v_qdone==1&&" + mu_p + "*v_mF_S-v_qmean<0) == 1\" then \"variable end string C3\" \"jump SELF TPO_end\"\n";
     QT_end = "if \"$(v_qfull) == 1\" then \"variable QT_end equal ${qmean}\" elif \"$(v_qtime>0) == 1\" "
              "\"variable QT_end equal $(v_qsum/v_qtime)\" else \"variable QT_end equal ${mQ_T}\"\n";
   } else {
@@ -430,7 +431,7 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
     << "variable qsum equal 0\nvariable qtime equal 0\nvariable qmean equal 0\nvariable qfull equal 0\n"
     << "label TPO_loop\nvariable vz_tip equal $(0-(" << Pick("(" + lim + "-v_adv_T)>=" + vp + "*" + TC, vp,
                                                               "(" + lim + "-v_adv_T)/" + TC)
-    << "))\n" << run << update << book({{"W_SE", 'S'}, {"W_TP", 'P'}, {"W_TO", 'L'}})
+    << "))\n" << run << update << book({{"W_SE", 'S'}, {"W_TP", 'P'}, {"W_TO", 'L'}}) << period_sum
     << "if \"$(v_u_S/" << N(R_S) << ">" << N(cy.ER_S_max) << ") == 1\" then \"variable end string C2\" \"jump SELF TPO_end\"\n"
     << "if \"$(v_adv_T>=" << lim << "*(1-1e-9)) == 1\" then \"variable end string C4\" \"jump SELF TPO_end\"\n"
     << C3 << timeout << "TPO_end\"\njump SELF TPO_loop\n"

@@ -19,8 +19,10 @@
 // F_r the last chunk's mean, gain = 0.2 / (K T_chunk) with K the soil's secant stiffness at the end
 // of the peak test (F_S,r,peak / u_peak; the tip anchor's scaled by its wall area): each chunk closes
 // about a fifth of the force error, and the velocity falls to zero as the soil's force reaches F_app.
-// Between chunks the deck tests the stage's criteria (cycle_rules.h) on the chunk means and switches
-// stages, each switch a "burrow: stage NAME end CRITERION key value ..." line in the log.
+// Between chunks the deck tests the stage's criteria (cycle_rules.h) on the chunk means (C3 and the
+// tip target, with the cone oscillating, on the chunks' mean Q_T over each completed period:
+// PeriodMean) and switches stages, each switch a "burrow: stage NAME end CRITERION key value ..."
+// line in the log.
 //
 // The cost probe: with the deck's index variable cycle_probe_chunks N > 0 the deck runs, after the
 // IP, N chunks of the peak test's expansion with every mesh, prints each chunk's loop time and the

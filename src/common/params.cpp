@@ -272,6 +272,12 @@ std::vector<ParamDef> BuildTable() {
              "the held shaft anchor while the tip anchor expands below it: none, it keeps its force; elastic, it "
              "loses what the tip's expansion relieves at its wall (the source method, rom/anchor.h)",
              TEXT(rom.tip_shaft_interaction)),
+      Choice("rom.retraction_resistance", {"installation", "passive_entry"}, "installation",
+             "the shaft's resistance in SR: installation, the IP's shaft friction and shoulder bearing at the "
+             "shaft's depths, mobilised over rom.mobilisation_length; passive_entry, friction under the passive "
+             "lateral stress K_p sigma_v on the length of shaft that has entered the soil around the neck "
+             "(docs/model.md sec. 4, 'The shaft in SR')",
+             TEXT(rom.retraction_resistance)),
       Integer("rom.quadrature_points", 4, 1, 20, "Gauss-Legendre points along an anchor's length",
               INT(rom.quadrature_points)),
 

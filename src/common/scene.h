@@ -97,6 +97,7 @@ struct RomSpec {
   double added_mass_factor = {};      ///< [-] chi_m: soil mass moving with an anchor wall / displaced soil mass
   double damping_factor = {};         ///< [-] chi_c: anchor damping c = chi_c A sqrt(G rho_b) (radiation)
   double interaction = {};            ///< [-] iota: tip anchor force lost as the shaft contracts fully
+  std::string retraction_resistance = {};  ///< "installation" (the IP's Q_S in SR) or "passive_entry" (PassiveEntryRate)
   std::string tip_shaft_interaction = {};  ///< "none" (the held shaft keeps its force in TAE) or "elastic" (TipShaftUnloadingStiffness)
   int quadrature_points = {};         ///< [-] Gauss-Legendre points along an anchor
 };

@@ -73,8 +73,10 @@ struct Context {
   double z_cone0 = 0.0, z_shaft0 = 0.0;  // [m] depths at the cycle's start
   // tip resistance and lateral cone force over the TPO range (linear in depth between the ends)
   double QT0 = 0.0, QT1 = 0.0, qc0 = 0.0, qc1 = 0.0;
-  // shaft resistance over the SR range
+  // shaft resistance over the SR range [N]; with passive_entry, its rate per metre of advance
+  // (PassiveEntryRate) at the range's ends [N/m]
   double QS0 = 0.0, QS1 = 0.0;
+  bool passive_entry = false;
   double u_S_sc_start = 0.0;  // [m] shaft displacement when SC started
   double d_tip_frozen = 0.0, d_shaft_frozen = 0.0;  // [m] the advances while the explicit method runs
   // ShaftRelaxation at the last restart's tip advance and relaxation length: the explicit stages
@@ -145,6 +147,7 @@ double QT(const Context& c, double d_tip) { return TipInTPO(c, d_tip).F_z; }
 
 double QS(const Context& c, double d_shaft, double d_tip) {
   double t = d_tip > 0.0 ? d_shaft / d_tip : 0.0;
+  if (c.passive_entry) return Lerp(c.QS0, c.QS1, t) * d_shaft;
   return Lerp(c.QS0, c.QS1, t) * -std::expm1(-d_shaft / c.m->scene->rom.mobilisation_length);
 }
 
@@ -198,6 +201,10 @@ PathWorks PathWorksSoFar(const Context& c, const double* y) {
     if (cy.oscillation_velocity > 0.0)  // W_TO = int |F_x| v_TO dt with dt = dd / v_p
       w.W_TO = cy.oscillation_velocity / cy.tip_velocity * rom.lateral_cone_factor * c.m->g.A_x *
                (c.qc0 * D + 0.5 * (c.qc1 - c.qc0) * D * D / c.m->advance_max);
+  } else if (c.stage == Stage::SR && y[kDTip] > 0.0 && c.passive_entry) {
+    // int_0^D (a + b x) x dx
+    const double D = y[kDShaft], b = (c.QS1 - c.QS0) / y[kDTip];
+    w.W_SR = c.QS0 * D * D / 2.0 + b * D * D * D / 3.0;
   } else if (c.stage == Stage::SR && y[kDTip] > 0.0) {
     w.W_SR = MobilisedIntegral(c.QS0, (c.QS1 - c.QS0) / y[kDTip], rom.mobilisation_length, y[kDShaft]);
   }
@@ -967,9 +974,15 @@ class CycleRun {
     CloseStage(end.end);
 
     // SR: the shaft is dragged down until it has advanced as far as the tip (C8); C9 fails it
-    c_.QS0 = at_start.Q_S();
-    c_.QS1 = y()[kDTip] >= model_.advance_max * (1.0 - 1e-9) ? at_limit.Q_S()
-                                                            : PenetrationAt(scene_, c_.z_cone0 + y()[kDTip]).Q_S();
+    c_.passive_entry = scene_.rom.retraction_resistance == "passive_entry";
+    if (c_.passive_entry) {
+      c_.QS0 = PassiveEntryRate(scene_, c_.z_shaft0);
+      c_.QS1 = PassiveEntryRate(scene_, c_.z_shaft0 + y()[kDTip]);
+    } else {
+      c_.QS0 = at_start.Q_S();
+      c_.QS1 = y()[kDTip] >= model_.advance_max * (1.0 - 1e-9) ? at_limit.Q_S()
+                                                              : PenetrationAt(scene_, c_.z_cone0 + y()[kDTip]).Q_S();
+    }
     BeginStage(Stage::SR);
     end = RunStage([&](const std::array<int, kRoots>& found) -> std::optional<StageOutcome> {
       if (found[kRootCapacity])

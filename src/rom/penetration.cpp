@@ -68,6 +68,14 @@ PenetrationForces PenetrationAt(const Scene& s, double z, bool pushed) {
   return f;
 }
 
+double PassiveEntryRate(const Scene& s, double z) {
+  BURROW_ASSERT(z > 0.0, "the shaft bottom must be below the surface");
+  const SoilState st = SoilStateAt(s.soil, s.gravity, z);
+  const double sin_phi = std::sin(st.strength.phi);
+  const double K_p = (1.0 + sin_phi) / (1.0 - sin_phi);
+  return s.probe.friction * K_p * st.sigma_v * M_PI * s.probe.shaft_diameter;
+}
+
 std::vector<PenetrationForces> PenetrationCurve(const Scene& s, int points) {
   BURROW_ASSERT(points >= 1, "need at least one interval");
   std::vector<PenetrationForces> out;

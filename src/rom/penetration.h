@@ -36,6 +36,15 @@ struct PenetrationForces {
 /// rest (sigma_r,T = sigma_h).
 PenetrationForces PenetrationAt(const Scene& scene, double z, bool pushed = true);
 
+/// [N/m] the shaft's resistance in SR per metre it has advanced, with rom.retraction_resistance =
+/// "passive_entry" (docs/model.md sec. 4, "The shaft in SR"): the shaft's lower end enters the soil
+/// around the neck, whose radius is the cone's, and pushes it outward by R_S - R_c; on that length the
+/// lateral stress is the passive limit K_p sigma_v, K_p = (1 + sin phi) / (1 - sin phi) (Rankine), and
+/// the shaft slides on it with tan delta = probe.friction. Above, the shaft slides in the cavity it
+/// expanded and contracted (SC), whose soil has come off its wall: no resistance. So Q_S(s) = tan delta
+/// K_p sigma_v(z) 2 pi R_S s after s of advance, z [m] the shaft bottom's depth.
+double PassiveEntryRate(const Scene& scene, double z);
+
 /// The IP curve at `points` + 1 depths from the surface to ip.depth.
 std::vector<PenetrationForces> PenetrationCurve(const Scene& scene, int points);
 

@@ -10,6 +10,7 @@
 #include "common/params.h"
 #include "common/scene.h"
 #include "rom/anchor.h"
+#include "rom/penetration.h"
 #include "rom/probe_geometry.h"
 
 namespace burrow::rom {
@@ -98,6 +99,37 @@ TEST(Cycle, HeldShaftLosesWhatTheTipAnchorRelievesInTAE) {
   const double drop = none.stages[2].F_S_r_end - tae.F_S_r_end;
   EXPECT_GT(drop, 0.0);
   EXPECT_NEAR(drop, k * tae.ER_T_end * g.R_c, 1e-6 * none.stages[2].F_S_r_end);
+}
+
+TEST(Cycle, RetractedShaftMeetsThePassiveStressOnTheLengthItHasEntered) {
+  // rom.retraction_resistance = passive_entry: Q_S(s) = tan delta K_p sigma_v(z) 2 pi R_S s in SR,
+  // z the shaft bottom's depth; nothing before SR changes
+  Scene s = DefaultScene();
+  RunSummary installation = RunCycles(s);
+  s.rom.retraction_resistance = "passive_entry";
+  RunSummary passive = RunCycles(s);
+  ASSERT_EQ(installation.status, RunStatus::Ok) << installation.message;
+  ASSERT_EQ(passive.status, RunStatus::Ok) << passive.message;
+  ASSERT_EQ(passive.stages.size(), 6u);
+  for (int i : {0, 1, 2, 3}) {
+    EXPECT_EQ(passive.stages[i].F_S_r_end, installation.stages[i].F_S_r_end);
+    EXPECT_EQ(passive.stages[i].t_end, installation.stages[i].t_end);
+  }
+  EXPECT_EQ(passive.stages[4].end, StageEnd::C8);
+  // W_SR = int_0^D (a + b x) x dx over the advance D, a and b from the rate at the ends' depths
+  const ProbeGeometry g = MakeProbeGeometry(s.probe);
+  const double z0 = DepthsClosed(g, s.ip.depth).shaft_bot, D = passive.stages[4].shaft_advance;
+  ASSERT_GT(D, 0.0);
+  const double a = PassiveEntryRate(s, z0), b = (PassiveEntryRate(s, z0 + D) - a) / D;
+  EXPECT_NEAR(passive.work.W_SR, a * D * D / 2.0 + b * D * D * D / 3.0, 1e-9 * passive.work.W_SR);
+  EXPECT_NE(passive.work.W_SR, installation.work.W_SR);
+  // by hand: phi 30 degrees gives K_p = 3
+  s.soil.strength = "constant";
+  s.soil.phi = M_PI / 6.0;
+  const double rho_b = s.soil.particle_density * (1.0 - s.soil.porosity);
+  EXPECT_NEAR(PassiveEntryRate(s, 0.2),
+              s.probe.friction * 3.0 * rho_b * s.gravity.g * 0.2 * M_PI * s.probe.shaft_diameter,
+              1e-9 * PassiveEntryRate(s, 0.2));
 }
 
 TEST(Cycle, Table2ScalingIsExactForAScaleInvariantScene) {
