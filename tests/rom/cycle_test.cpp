@@ -77,19 +77,30 @@ TEST(Cycle, ShaftRelaxesToItsResidualShareInTPO) {
   EXPECT_GT(tpo.ER_S_end, r.stages[0].ER_S_end);  // it expanded to get there
 }
 
+// The default scene's cycle with a ROM option at its default and at `value`; the stages before
+// `first_changed` must be the same bit for bit, and both runs must complete.
+std::pair<RunSummary, RunSummary> RunWithOption(std::string RomSpec::*option, const char* value, int first_changed,
+                                                Scene& s) {
+  s = DefaultScene();
+  RunSummary base = RunCycles(s);
+  s.rom.*option = value;
+  RunSummary with = RunCycles(s);
+  EXPECT_EQ(base.status, RunStatus::Ok) << base.message;
+  EXPECT_EQ(with.status, RunStatus::Ok) << with.message;
+  for (int i = 0; i < first_changed && i < int(with.stages.size()); ++i) {
+    EXPECT_EQ(with.stages[i].F_S_r_end, base.stages[i].F_S_r_end) << i;
+    EXPECT_EQ(with.stages[i].ER_S_end, base.stages[i].ER_S_end) << i;
+    EXPECT_EQ(with.stages[i].t_end, base.stages[i].t_end) << i;
+  }
+  return {base, with};
+}
+
 TEST(Cycle, HeldShaftLosesWhatTheTipAnchorRelievesInTAE) {
   // the elastic tip-shaft interaction changes nothing before TAE and then takes k_TS u_T off the
   // held shaft's force (rom/anchor.h TipShaftUnloadingStiffness)
-  Scene s = DefaultScene();
-  RunSummary none = RunCycles(s);
-  s.rom.tip_shaft_interaction = "elastic";
-  RunSummary elastic = RunCycles(s);
-  ASSERT_EQ(none.status, RunStatus::Ok) << none.message;
-  ASSERT_EQ(elastic.status, RunStatus::Ok) << elastic.message;
-  for (int i : {0, 1}) {
-    EXPECT_EQ(elastic.stages[i].F_S_r_end, none.stages[i].F_S_r_end);
-    EXPECT_EQ(elastic.stages[i].ER_S_end, none.stages[i].ER_S_end);
-  }
+  Scene s;
+  const auto [none, elastic] = RunWithOption(&RomSpec::tip_shaft_interaction, "elastic", 2, s);
+  ASSERT_EQ(elastic.status, RunStatus::Ok);
   const auto& tae = elastic.stages[2];
   ASSERT_EQ(tae.stage, Stage::TAE);
   EXPECT_EQ(tae.ER_T_end, none.stages[2].ER_T_end);  // the tip anchor does not feel the shaft's force
@@ -104,17 +115,9 @@ TEST(Cycle, HeldShaftLosesWhatTheTipAnchorRelievesInTAE) {
 TEST(Cycle, RetractedShaftMeetsThePassiveStressOnTheLengthItHasEntered) {
   // rom.retraction_resistance = passive_entry: Q_S(s) = tan delta K_p sigma_v(z) 2 pi R_S s in SR,
   // z the shaft bottom's depth; nothing before SR changes
-  Scene s = DefaultScene();
-  RunSummary installation = RunCycles(s);
-  s.rom.retraction_resistance = "passive_entry";
-  RunSummary passive = RunCycles(s);
-  ASSERT_EQ(installation.status, RunStatus::Ok) << installation.message;
-  ASSERT_EQ(passive.status, RunStatus::Ok) << passive.message;
+  Scene s;
+  const auto [installation, passive] = RunWithOption(&RomSpec::retraction_resistance, "passive_entry", 4, s);
   ASSERT_EQ(passive.stages.size(), 6u);
-  for (int i : {0, 1, 2, 3}) {
-    EXPECT_EQ(passive.stages[i].F_S_r_end, installation.stages[i].F_S_r_end);
-    EXPECT_EQ(passive.stages[i].t_end, installation.stages[i].t_end);
-  }
   EXPECT_EQ(passive.stages[4].end, StageEnd::C8);
   // W_SR = int_0^D (a + b x) x dx over the advance D, a and b from the rate at the ends' depths
   const ProbeGeometry g = MakeProbeGeometry(s.probe);
