@@ -23,3 +23,8 @@ add_test(NAME Layers.DemCompilesWithItsOwnAndCommonHeaders
 add_test(NAME Layers.DemCannotIncludeTheRom
          COMMAND ${CMAKE_CXX_COMPILER} ${layer_flags} ${layer_dir}/dem_includes_rom.cpp)
 set_tests_properties(Layers.DemCannotIncludeTheRom PROPERTIES WILL_FAIL TRUE)
+
+# scripts/dem_reference_set.sh saves an unfinished member and restores it on a machine without out/
+# or the bed cache (a stub plays burrow dem)
+add_test(NAME Scripts.DemReferenceSetKeepsAnUnfinishedMemberAcrossMachines
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/dem_reference_set_test.sh)
