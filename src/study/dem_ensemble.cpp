@@ -188,6 +188,7 @@ std::vector<Ensemble> SummariseEnsembles(const std::vector<std::string>& dirs, c
       e.members.push_back(m.dir);
       e.status.push_back(m.status);
       e.stage_ends.push_back(FirstCycleEnds(m.run, true));
+      e.superseded.push_back(std::filesystem::exists(m.dir + "/superseded.md"));
     }
     // the ROM-DEM comparison's quantities and the paper table's (in the table's order)
     for (const calibration::Observable& ob : calibration::Observables()) {
@@ -232,7 +233,8 @@ std::string EnsembleMarkdown(const std::vector<Ensemble>& ensembles, const std::
        << " complete\n\n";
     md << "| member | status | stage ends |\n|---|---|---|\n";
     for (size_t k = 0; k < e.members.size(); ++k)
-      md << "| " << e.members[k] << " | " << e.status[k] << " | " << e.stage_ends[k] << " |\n";
+      md << "| " << e.members[k] << " | " << e.status[k] << (e.superseded[k] ? " (superseded: superseded.md)" : "")
+         << " | " << e.stage_ends[k] << " |\n";
     md << "\n| quantity | unit | n | mean | SD | 95 % CI of the mean | half-width / mean | mean at 1 g (Table 2) | study |\n"
           "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& q : e.quantities) {
@@ -322,6 +324,7 @@ json EnsembleJson(const std::vector<Ensemble>& ensembles) {
                    {"members", e.members},
                    {"status", e.status},
                    {"stage_ends", e.stage_ends},
+                   {"superseded", e.superseded},
                    {"complete", e.complete()},
                    {"quantities", qs}});
   }

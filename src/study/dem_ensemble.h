@@ -43,6 +43,9 @@ struct Ensemble {
   std::vector<std::string> members;    ///< result folders
   std::vector<std::string> status;     ///< each member's summary status ("ok", ...)
   std::vector<std::string> stage_ends; ///< each member's stage ends, e.g. "SE:C1 TPO:C4 TAE:C5 ..."
+  /// each member's folder holds superseded.md: it ran under cycle rules changed since (the file says
+  /// which of its stages still stand); listed as such, its numbers still enter the statistics
+  std::vector<bool> superseded;
   std::vector<EnsembleQuantity> quantities;
   int complete() const;                ///< [-] members that finished all six stages
 };

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -83,11 +84,27 @@ TEST(DemEnsemble, MembersOfOtherSettingsAreVariantsNamedByTheirValues) {
     EXPECT_EQ(e.variant, "probe.cone_motion = translate") << e.variant;
   }
   EXPECT_EQ(variants, 1);
+  for (const auto& e : ens) EXPECT_FALSE(e.superseded[0]);
   EXPECT_NE(EnsembleMarkdown(ens, "test").find("### N = 1, d_c = 35.6 mm, probe.cone_motion = translate: 1 member, 1 complete"),
             std::string::npos);
   const EnsembleCurves curves = EnsembleCurveFigures(ens);
   std::set<std::string> names;
   for (const auto& f : curves.data) EXPECT_TRUE(names.insert(f.name).second) << f.name;  // no file written twice
+}
+
+// a member whose folder holds superseded.md is listed as superseded (the reference's first members
+// ran with C3 and the tip target on the filtered Q_T)
+TEST(DemEnsemble, ASupersededMemberIsListedAsSuch) {
+  const std::vector<std::string> dirs = {Data("reference/N15/s1"), Data("reference/N1/G0.4_s1")};
+  const auto ens = SummariseEnsembles(dirs, nullptr);
+  for (const auto& e : ens) {
+    ASSERT_EQ(e.superseded.size(), e.members.size());
+    EXPECT_EQ(e.superseded[0], std::filesystem::exists(e.members[0] + "/superseded.md")) << e.members[0];
+  }
+  const std::string md = EnsembleMarkdown(ens, "test");
+  EXPECT_NE(md.find("reference/N15/s1 | ok (superseded: superseded.md) |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("G0.4_s1 | ok (superseded"), std::string::npos) << md;
+  EXPECT_EQ(EnsembleJson(ens)["ensembles"][0]["superseded"].size(), 1u);
 }
 
 // The stage curves: one file per ensemble and stage force; each member's column is its own time
