@@ -4,6 +4,7 @@
 #   bash scripts/dem_reference_set.sh               # every member not yet in data/dem/reference/
 #   bash scripts/dem_reference_set.sh N1/s1 N15/s2  # these members (a finished one is run again)
 #   bash scripts/dem_reference_set.sh --list        # the members, in schedule order, and their state
+#   bash scripts/dem_reference_set.sh --next        # the members a run would take, in the order it would
 #                                                   # (a running member's latest status: <run>/progress.txt)
 #   bash scripts/dem_reference_set.sh --save        # after stopping the runs (SIGTERM to `burrow dem`):
 #                                                   # the unfinished members' checkpoints and the packings'
@@ -188,12 +189,13 @@ PY
   echo "dem_reference_set: $tag: exit $rc, ${wall} s -> $out" >&2
 }
 
+next=0
 case "${1:-}" in
   --list) list; exit 0 ;;
+  --next) next=1; shift ;;
   --save) save; exit 0 ;;
   --run-one) run "$2"; exit 0 ;;
 esac
-restore_assemblies
 todo=()
 if [ $# -gt 0 ]; then
   # the named members, in the order given (finished ones are run again)
@@ -202,8 +204,16 @@ if [ $# -gt 0 ]; then
     todo+=("$t")
   done
 else
-  # (a member whose rules changed since it ran has a superseded.md: it runs again)
-  for t in "${ORDER[@]}"; do [ -f "$DATA/$t/summary.json" ] && [ ! -f "$DATA/$t/superseded.md" ] || todo+=("$t"); done
+  # (a member whose rules changed since it ran has a superseded.md: it runs again); the members
+  # stopped with a checkpoint, here or saved by --save, first: they continue where they stopped
+  later=()
+  for t in "${ORDER[@]}"; do
+    [ -f "$DATA/$t/summary.json" ] && [ ! -f "$DATA/$t/superseded.md" ] && continue
+    if [ -d "$SAVED/$t" ] || ls "$WORK/$t"/checkpoint*.bed > /dev/null 2>&1; then todo+=("$t"); else later+=("$t"); fi
+  done
+  todo+=(${later[@]+"${later[@]}"})
   echo "dem_reference_set: ${#todo[@]} of ${#ORDER[@]} members to run" >&2
 fi
+if [ $next = 1 ]; then printf '%s\n' ${todo[@]+"${todo[@]}"}; exit 0; fi
+restore_assemblies
 [ ${#todo[@]} -eq 0 ] || printf '%s\n' "${todo[@]}" | xargs -P "$JOBS" -I{} bash "$0" --run-one {}

@@ -42,8 +42,11 @@ saved=$tmp/data/unfinished/N1/s2
 grep -q "saved unfinished" <(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --list 2>/dev/null; \
   rm -rf "$tmp/work"; STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --list) || fail "--list does not show the saved member"
 
-# a new machine: no work folder, no cache
+# a new machine: no work folder, no cache; the saved member is the first a run takes
 rm -rf "$tmp/work" "$tmp/cache"
+[ "$(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --next 2>/dev/null | head -1)" = N1/s2 ] ||
+  fail "the saved member is not the first to run"
+[ ! -e "$tmp/cache" ] || fail "--next restored the assemblies (it only lists)"
 run finish N1/s2
 [ -f "$tmp/data/N1/s2/summary.json" ] || fail "the resumed member did not finish into the data folder"
 [ ! -e "$saved" ] || fail "the saved copy of a finished member is still there"
