@@ -236,8 +236,13 @@ std::vector<ParamDef> BuildTable() {
            "0: at once)",
            REAL(rom.wedge_mobilisation)),
       Real("rom.cone_wedge_factor", "-", 1.0, 100.0, 1.0, false, 5000.0, false,
-           "N_c: shallow bearing cap on the cone resistance q_w = N_c sigma_v (smooth minimum)",
+           "N_c: shallow bearing cap on the cone resistance q_w = N_c sigma_v (smooth minimum; "
+           "rom.cone_wedge_model = factor)",
            REAL(rom.cone_wedge_factor)),
+      Choice("rom.cone_wedge_model", {"factor", "prandtl"}, "factor",
+             "the cone's bearing cap q_w = N_c sigma_v: factor, N_c = rom.cone_wedge_factor; prandtl, the "
+             "bearing factor N_q(phi) of Prandtl (1921) and Reissner (1924), exp(pi tan phi) tan^2(45 deg + phi/2)",
+             TEXT(rom.cone_wedge_model)),
       Real("rom.peak_expansion", "-", 1.0, 0.25, 0.01, false, 0.5, false,
            "ER at which the constant-velocity expansion force is steady (F_S,r,peak)", REAL(rom.peak_expansion)),
       Positive("rom.relaxation_length", "m", 0.02, 10.0,

@@ -86,6 +86,7 @@ struct RomSpec {
   double wedge_sharpness = {};        ///< [-] m of the smooth minimum (p^-m + p_w^-m)^(-1/m)
   double wedge_mobilisation = {};     ///< [-] delta_w: wall movement / anchor length mobilising a capped response (0: at once)
   double cone_wedge_factor = {};      ///< [-] N_c: shallow bearing cap on the cone q_w = N_c sigma_v
+  std::string cone_wedge_model = {};   ///< "factor" (N_c = cone_wedge_factor) or "prandtl" (N_c = PrandtlBearingFactor)
   double peak_expansion = {};         ///< [-] ER at which the constant-velocity test force is steady
   double relaxation_length = {};      ///< [m] l_r: shaft force decays as exp(-advance / l) in TPO, at 1 kPa
   double relaxation_exponent = {};    ///< [-] n_l: l = l_r (p0,shaft / 1 kPa)^n_l (confinement resists disturbance)

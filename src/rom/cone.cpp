@@ -44,4 +44,10 @@ double BaldiConeResistance(double sigma_v, double relative_density) {
   return 1e3 * 157.0 * std::pow(sigma_v / 1e3, 0.55) * std::exp(2.41 * relative_density);
 }
 
+double PrandtlBearingFactor(double phi) {
+  BURROW_ASSERT(phi > 0.0 && phi < M_PI / 2.0, "phi must be in (0, 90) degrees");
+  const double t = std::tan(M_PI / 4.0 + phi / 2.0);
+  return std::exp(M_PI * std::tan(phi)) * t * t;
+}
+
 }  // namespace burrow::rom

@@ -39,6 +39,11 @@ struct ConeSpec {
 /// [Pa] cone resistance in soil of state `st` (p0, G, phi, psi at the cone's depth).
 double ConeResistance(const ConeSpec& cone, const SoilState& st);
 
+/// [-] the bearing factor N_q = exp(pi tan phi) tan^2(pi/4 + phi/2) of a strip on a cohesionless
+/// soil (Prandtl 1921, Reissner 1924) at friction angle phi [rad], the cone's bearing cap with
+/// rom.cone_wedge_model = "prandtl" (docs/model.md sec. 3.4).
+double PrandtlBearingFactor(double phi);
+
 /// [Pa] spherical cavity limit pressure at the soil state (c = 0, initial pressure p0).
 double SphericalLimitPressure(const SoilState& st, double poisson);
 

@@ -4,7 +4,8 @@
 //   Q_T = F_Tcone,z + F_Tcyl,z + F_N,z                                         [N]
 //       F_Tcone,z = q_c A_cone,  q_c = smin(q_cav(z_c), N_c sigma_v(z_c)) at the cone centroid z_c:
 //       the cavity-based resistance of rom/cone.h capped smoothly (exponent m = rom.wedge_sharpness)
-//       by a shallow bearing failure to the surface, N_c = rom.cone_wedge_factor
+//       by a shallow bearing failure to the surface, N_c = rom.cone_wedge_factor, or with
+//       rom.cone_wedge_model = "prandtl" Prandtl's N_q(phi) (rom/cone.h PrandtlBearingFactor)
 //       F_Tcyl,z + F_N,z = int tan(delta) sigma_r,T 2 pi R_c dz over tip cylinder and neck,
 //       sigma_r,T = max(sigma_h, chi_T p_lim,sphere)   (the stress the cone leaves behind it;
 //       sigma_h where no pushed cone has passed: a probe wished in place)

@@ -23,6 +23,13 @@ SoilState State(double p0, double G, double phi_deg, double psi_deg) {
   return s;
 }
 
+TEST(Cone, PrandtlBearingFactorIsTheTabulatedNq) {
+  // Prandtl-Reissner N_q as tabulated (e.g. Vesic 1973, Das, Principles of Foundation Engineering)
+  EXPECT_NEAR(PrandtlBearingFactor(30.0 * kDeg), 18.40, 0.01);
+  EXPECT_NEAR(PrandtlBearingFactor(35.0 * kDeg), 33.30, 0.01);
+  EXPECT_NEAR(PrandtlBearingFactor(40.0 * kDeg), 64.20, 0.01);
+}
+
 TEST(Cone, MethodsFromTheSphericalLimitPressure) {
   SoilState st = State(50e3, 50e6, 40, 10);
   double plim = SphericalLimitPressure(st, 0.25);

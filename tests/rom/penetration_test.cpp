@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/scene.h"
+#include "rom/cone.h"
 
 namespace burrow::rom {
 namespace {
@@ -20,6 +21,21 @@ TEST(Penetration, ForcesGrowWithDepth) {
   // the shaft is above ground until the cone is one probe-tail length deep
   EXPECT_EQ(curve.front().F_shaft, 0.0);
   EXPECT_EQ(curve.front().F_bot, 0.0);
+}
+
+TEST(Penetration, PrandtlCapIsTheBearingFactorOfTheConesPhi) {
+  // cone_wedge_model = prandtl caps q_c as cone_wedge_factor = N_q(phi) does, phi at the cone's depth
+  Scene s = DefaultScene();
+  s.soil.strength = "constant";
+  s.soil.phi = 39.3 * M_PI / 180.0;
+  s.rom.cone_wedge_model = "prandtl";
+  const PenetrationForces prandtl = PenetrationAt(s, 0.3);
+  s.rom.cone_wedge_model = "factor";
+  s.rom.cone_wedge_factor = PrandtlBearingFactor(s.soil.phi);
+  const PenetrationForces factor = PenetrationAt(s, 0.3);
+  EXPECT_EQ(prandtl.q_c, factor.q_c);
+  s.rom.cone_wedge_factor = 5000.0;  // uncapped: the cavity's q_c is above the cap
+  EXPECT_GT(PenetrationAt(s, 0.3).q_c, prandtl.q_c);
 }
 
 TEST(Penetration, ExactGravityScalingWhenStiffnessIsProportionalToStress) {
