@@ -140,10 +140,11 @@ TEST(LiggghtsCycleRoundTrip, EveryStageReachedWithTargetsOfBurrowsOrder) {
     EXPECT_GT(ratio(k), 0.5) << k;
     EXPECT_LT(ratio(k), 2.0) << k;
   }
-  // F_Tcyl,r,target within a factor 3: it carries Q_T's mean over TPO (PeriodMean), where LIGGGHTS'
-  // tip meets 0.31 N on average against burrow's 0.86 N on this bed (measured 2026-12-18: target
-  // ratio 0.49; docs/liggghts.md, "The cycle's round trip"). Before the period-mean rule both TPOs
-  // ended on C3, where Q_T = mu_p F_S,r by construction, and the targets agreed within 0.77.
+  // F_Tcyl,r,target within a factor 3: it carries Q_T's mean over TPO (PeriodMean), where on this
+  // packing LIGGGHTS' tip meets 0.31 N on average against burrow's 0.86 N (measured 2026-12-18:
+  // target ratio 0.49; on packings 2 and 3 the ratios are 0.79 and 0.86; docs/liggghts.md, "The
+  // cycle's round trip"). A TPO that ended on C3 in both engines would hide this: there Q_T = mu_p
+  // F_S,r by construction, and the targets follow the shaft forces.
   EXPECT_GT(ratio("F_Tcyl_r_target"), 1.0 / 3.0);
   EXPECT_LT(ratio("F_Tcyl_r_target"), 3.0);
   EXPECT_GT(Wl / Wb, 0.5);
