@@ -12,8 +12,9 @@
 # Machines do not keep out/ or the cache from one session to the next: --save puts each unfinished
 # member (its checkpoint, gzipped, with its provenance and logs) in data/dem/reference/unfinished/
 # <tag>/ and each packing's deposited 1 g assembly (1-2 core-hours to make) in data/dem/reference/
-# assemblies/. A run restores both when out/ or the cache lacks them; a finished member's unfinished
-# copy is removed. A finished member whose folder holds superseded.md (the rules changed since it
+# assemblies/ (and, while a saved member has no cycle checkpoint yet, the cache's equilibrated and
+# installed beds in data/dem/reference/unfinished/cache/). A run restores them when out/ or the cache
+# lacks them; a finished member's unfinished copy is removed. A finished member whose folder holds superseded.md (the rules changed since it
 # ran: the file says how) runs again, and its new run replaces the folder.
 # A member runs in out/reference_runs/<tag>/ and, once finished, moves whole to
 # data/dem/reference/<tag>/: summary.json, timeseries.csv, peak_test.csv, bed_report.json,
@@ -117,6 +118,22 @@ save() {
     echo "dem_reference_set: saved $tag ($(du -sh "$SAVED/$tag" | cut -f1)) in $SAVED/$tag" >&2
     n=$((n + 1))
   done
+  # an unfinished member without its cycle's checkpoint (stopped before or in the peak test) starts
+  # again from the cache's equilibrated and installed beds: their snapshot, replaced at every save
+  rm -rf "${SAVED:?}/cache"
+  local need=0
+  for f in "$SAVED"/*/*; do
+    [ -d "$f" ] && [ ! -f "$f/checkpoint_cycle.bed.gz" ] && need=1
+  done
+  if [ $need = 1 ]; then
+    mkdir -p "$SAVED/cache"
+    for f in "$CACHE"/*.json; do
+      [ -f "$f" ] && [ -f "${f%.json}.bed" ] || continue
+      gzip -c "${f%.json}.bed" > "$SAVED/cache/$(basename "${f%.json}").bed.gz"
+      cp "$f" "$SAVED/cache/"
+    done
+    echo "dem_reference_set: saved the cache's equilibrated and installed beds in $SAVED/cache" >&2
+  fi
   # a deposited assembly is a cached bed without an equilibration record (<key>.json)
   mkdir -p "$ASSEMBLIES"
   for f in "$CACHE"/*.bed; do
@@ -128,14 +145,16 @@ save() {
   echo "dem_reference_set: $n unfinished members saved; commit $SAVED and $ASSEMBLIES" >&2
 }
 
-# the saved assemblies into the cache, where it lacks them
+# the saved assemblies (and the unfinished members' cache snapshot) into the cache, where it lacks them
 restore_assemblies() {
   local f
   mkdir -p "$CACHE"
-  for f in "$ASSEMBLIES"/*.bed.gz; do
+  for f in "$ASSEMBLIES"/*.bed.gz "$SAVED"/cache/*.bed.gz; do
     [ -f "$f" ] || continue
     [ -f "$CACHE/$(basename "${f%.gz}")" ] || gunzip -c "$f" > "$CACHE/$(basename "${f%.gz}")"
   done
+  for f in "$SAVED"/cache/*.json; do [ -f "$f" ] && cp -n "$f" "$CACHE/"; done
+  true
 }
 
 run() {

@@ -18,6 +18,7 @@ out="" resume=0
 while [ $# -gt 0 ]; do case $1 in --out) out=$2; shift ;; --resume) resume=1 ;; esac; shift; done
 case $STUB_MODE in
   stop) printf 'state-0123' > "$out/checkpoint_cycle.bed"; exit 130 ;;  # interrupted after a checkpoint
+  stop_in_bed) printf 'bed-state' > "$out/checkpoint.bed"; exit 130 ;;   # interrupted before the cycle
   finish)
     [ $resume = 1 ] || { echo "stub: not resumed" >&2; exit 9; }
     [ "$(cat "$out/checkpoint_cycle.bed")" = state-0123 ] || { echo "stub: other checkpoint" >&2; exit 8; }
@@ -34,6 +35,11 @@ mkdir -p "$tmp/cache"
 printf 'assembly' > "$tmp/cache/aaaa.bed"
 printf 'equilibrated' > "$tmp/cache/bbbb.bed" && echo '{}' > "$tmp/cache/bbbb.json"
 run stop --save
+[ ! -e "$tmp/data/unfinished/cache" ] || fail "a cache snapshot, though the member has its cycle checkpoint"
+# a member stopped before its cycle checkpoint needs the cache's equilibrated and installed beds
+run stop_in_bed N15/s3
+run stop --save
+[ "$(gunzip -c "$tmp/data/unfinished/cache/bbbb.bed.gz")" = equilibrated ] || fail "no cache snapshot for N15/s3"
 saved=$tmp/data/unfinished/N1/s2
 [ "$(gunzip -c "$saved/checkpoint_cycle.bed.gz")" = state-0123 ] || fail "the saved checkpoint is not the member's"
 [ -f "$saved/provenance.json" ] || fail "no provenance saved"
@@ -44,13 +50,16 @@ grep -q "saved unfinished" <(STUB_MODE=stop bash "$repo/scripts/dem_reference_se
 
 # a new machine: no work folder, no cache; the saved member is the first a run takes
 rm -rf "$tmp/work" "$tmp/cache"
-[ "$(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --next 2>/dev/null | head -1)" = N1/s2 ] ||
-  fail "the saved member is not the first to run"
+[ "$(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --next 2>/dev/null | head -2 | tr '\n' ' ')" = "N1/s2 N15/s3 " ] ||
+  fail "the saved members are not the first to run"
 [ ! -e "$tmp/cache" ] || fail "--next restored the assemblies (it only lists)"
 run finish N1/s2
 [ -f "$tmp/data/N1/s2/summary.json" ] || fail "the resumed member did not finish into the data folder"
 [ ! -e "$saved" ] || fail "the saved copy of a finished member is still there"
 [ "$(cat "$tmp/cache/aaaa.bed")" = assembly ] || fail "the assembly was not restored into the cache"
+[ "$(cat "$tmp/cache/bbbb.bed")" = equilibrated ] && [ -f "$tmp/cache/bbbb.json" ] ||
+  fail "the cache snapshot was not restored"
+[ -d "$tmp/data/unfinished/N15/s3" ] || fail "the other saved member was lost"
 python3 - "$tmp/data/N1/s2/provenance.json" <<'PY' || fail "the provenance does not hold both sessions"
 import json, sys
 p = json.load(open(sys.argv[1]))
