@@ -125,8 +125,8 @@ void DemCycleMachine::Begin(Stage s) {
 void DemCycleMachine::Close(StageEnd end) {
   const ProbePose& p = probe_.pose();
   const StageSnapshot now{t_ - t0_, p.u_S, p.u_T, works_.total()};
-  records_.push_back(MakeStageRecord(stage_, 1, end, stage_start_, now, StageLoads{f_.F_S, f_.F_T, TipResistance()}, tip_advance(),
-                                     shaft_advance(), setup_.dims.shaft_radius, setup_.dims.cone_radius));
+  records_.push_back(MakeStageRecord(stage_, 1, end, stage_start_, now, StageLoads{f_.F_S, f_.F_T, TipResistance()},
+                                     tip_advance(), shaft_advance(), setup_.dims.shaft_radius, setup_.dims.cone_radius));
   if (!IsCriterion(end) || stage_ == Stage::TAC || stage_ == setup_.last_stage) {
     finished_ = true;
     probe_.SetShaftServo(AnchorServo{});
@@ -265,7 +265,8 @@ bool DemCycleMachine::Fields(Io& io, Self& m) {
          io.Field(m.stage_) && io.Field(m.t_stage_) && io.Field(m.f_) && io.Field(m.filter_started_) &&
          io.Field(m.slot_shaft_) && io.Field(m.slot_tip_) && io.Field(m.slot_cone_) && io.Field(m.increment_) &&
          io.Field(m.inc_) && io.Field(m.settling_) && io.Field(m.F_S_target_) && io.Field(m.F_T_target_) &&
-         io.Field(m.tip_held_at_limit_) && io.Field(m.qt_period_) && io.Field(m.works_) && io.Field(m.stage_start_) && io.Field(m.records_) &&
+         io.Field(m.tip_held_at_limit_) && io.Field(m.qt_period_) && io.Field(m.works_) && io.Field(m.stage_start_) &&
+         io.Field(m.records_) &&
          io.Field(m.samples_) && io.Field(m.steps_) && io.Field(m.finished_) && io.Field(m.status_) &&
          io.Field(m.message_);
 }

@@ -20,8 +20,8 @@
 //        C9 (soil.friction F_Tcyl,r < Q_S) is a failure, "anchor_slip".
 //   TAC  tip anchor contracts at cycle.contraction_velocity to its original radius (C10).
 // Criteria on forces use the loads low-pass filtered over `filter_time` (grain-scale noise; the
-// stage table reports the filtered values; TPO's Q_T at its end is the one C3 tests). Works as the ROM books them (eqs. 1-6, magnitudes of
-// the power of each motion): W_SE = int |F_S,r v_S| in SE and TPO, W_TP = int |Q_T v_p|,
+// stage table reports the filtered values; TPO's Q_T at its end is the one C3 tests). Works as the
+// ROM books them (eqs. 1-6, magnitudes of the power of each motion): W_SE = int |F_S,r v_S| in SE and TPO, W_TP = int |Q_T v_p|,
 // W_TO = int |F_x v_x| in TPO, W_TAE = int |F_Tcyl,r v_T| in TAE, SC, SR, W_SC = int |F_S,r v_S| in SC,
 // W_SR = int |Q_S v_r|, W_TAC = int |F_Tcyl,r v_T| in TAC.
 #pragma once

@@ -47,7 +47,8 @@ PenetrationForces PenetrationAt(const Scene& s, double z, bool pushed) {
   // the cavity-based cone resistance, capped smoothly by shallow bearing failure to the surface
   SoilState st_cone = SoilStateAt(s.soil, s.gravity, z_cone);
   double q_cav = ConeResistance(cone, st_cone);
-  const double N_c = s.rom.cone_wedge_model == "prandtl" ? PrandtlBearingFactor(st_cone.strength.phi) : s.rom.cone_wedge_factor;
+  const double N_c =
+      s.rom.cone_wedge_model == "prandtl" ? PrandtlBearingFactor(st_cone.strength.phi) : s.rom.cone_wedge_factor;
   double q_w = N_c * st_cone.sigma_v;
   double m = s.rom.wedge_sharpness;
   f.q_c = SmoothMin(q_cav, q_w, m);

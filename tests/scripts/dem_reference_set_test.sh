@@ -45,11 +45,11 @@ saved=$tmp/data/unfinished/N1/s2
 [ -f "$saved/provenance.json" ] || fail "no provenance saved"
 [ "$(gunzip -c "$tmp/data/assemblies/aaaa.bed.gz")" = assembly ] || fail "the assembly was not saved"
 [ ! -e "$tmp/data/assemblies/bbbb.bed.gz" ] || fail "an equilibrated bed was saved as an assembly"
-grep -q "saved unfinished" <(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --list 2>/dev/null; \
-  rm -rf "$tmp/work"; STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --list) || fail "--list does not show the saved member"
 
 # a new machine: no work folder, no cache; the saved member is the first a run takes
 rm -rf "$tmp/work" "$tmp/cache"
+STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --list | grep -q "^N1/s2 *saved unfinished" ||
+  fail "--list does not show the saved member"
 [ "$(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --next 2>/dev/null | head -2 | tr '\n' ' ')" = "N1/s2 N15/s3 " ] ||
   fail "the saved members are not the first to run"
 [ ! -e "$tmp/cache" ] || fail "--next restored the assemblies (it only lists)"
