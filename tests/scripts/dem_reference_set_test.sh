@@ -48,10 +48,12 @@ saved=$tmp/data/unfinished/N1/s2
 
 # a new machine: no work folder, no cache; the saved member is the first a run takes
 rm -rf "$tmp/work" "$tmp/cache"
-STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --list | grep -q "^N1/s2 *saved unfinished" ||
-  fail "--list does not show the saved member"
-[ "$(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --next 2>/dev/null | head -2 | tr '\n' ' ')" = "N1/s2 N15/s3 " ] ||
-  fail "the saved members are not the first to run"
+# the listings are read whole before they are searched: a reader that stops early (grep -q, head)
+# would end the script with SIGPIPE, which pipefail reports as a failure
+listing=$(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --list) || fail "--list failed"
+grep -q "^N1/s2 *saved unfinished" <<< "$listing" || fail "--list does not show the saved member"
+order=$(STUB_MODE=stop bash "$repo/scripts/dem_reference_set.sh" --next 2>/dev/null) || fail "--next failed"
+[ "$(head -2 <<< "$order" | tr '\n' ' ')" = "N1/s2 N15/s3 " ] || fail "the saved members are not the first to run"
 [ ! -e "$tmp/cache" ] || fail "--next restored the assemblies (it only lists)"
 run finish N1/s2
 [ -f "$tmp/data/N1/s2/summary.json" ] || fail "the resumed member did not finish into the data folder"
