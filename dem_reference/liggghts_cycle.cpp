@@ -46,13 +46,120 @@ std::string Pick(const std::string& cond, const std::string& a, const std::strin
 
 }  // namespace
 
+// The initial penetration (ip.install = "ip"): forces.txt as the IP deck writes it, one run while the
+// shaft is above the grains, then runs of kIpWindowsPerRun forces.txt windows, Q_S,max the largest
+// shaft window mean at their ends.
+void IpText(std::ostringstream& d, const Scene& sc, const ProbeDimensions& dims, const LiggghtsCycleInput& in) {
+  const double z_shaft_bot = ConeHeight(dims) + dims.tip_length + dims.neck_length;
+  const int Ki = in.ip_sample_every, E = in.ip_output_every;
+  if (Ki < 1 || E % Ki != 0) throw InputError("LIGGGHTS cycle deck: the IP output interval must be a multiple of its sampling");
+  d << "# forces.txt as the IP deck writes it (parts shaft, neck, tip, cone), the loads sampled every " << Ki
+    << " steps\n# (out_every must stay a multiple of " << Ki << ")\n"
+    << "variable ip_step0 equal $(step)\n"
+    << "fix forces all ave/time " << Ki << " $(v_out_every/" << Ki << ") ${out_every} v_t v_z_cone f_shaft[1] f_shaft[2] "
+       "f_shaft[3] f_neck[1] f_neck[2] f_neck[3] f_tip[1] f_tip[2] f_tip[3] f_cone[1] f_cone[2] f_cone[3] file forces.txt\n"
+    << "thermo_style custom step atoms ke\nthermo_modify lost warn norm no\nthermo 1000\n";
+
+  // ---- IP: one run while the shaft is above the grains, then runs of kIpWindowsPerRun forces.txt
+  // windows, Q_S,max the largest shaft window mean at their ends
+  const double r_max = 0.5 * in.grain_diameter_max;
+  const long free_steps =
+      std::max(0L, long(std::floor((in.start_above_surface + z_shaft_bot - 2.0 * r_max) / (sc.ip.velocity * in.dt))));
+  d << "\n# ---- initial penetration at ip.velocity = " << N(sc.ip.velocity)
+    << " m/s: one run while the shaft is a grain or more above the surface, then\n"
+       "# runs of " << kIpWindowsPerRun << " forces.txt windows; Q_S,max = the largest shaft window mean at their ends\n"
+    << "print \"burrow: ip starts at step ${ip_step0}: surface ${surface} m, cone point ${z_start} m\"\n"
+    << "variable ip_a equal $(" << Pick("ceil(step/v_out_every)*v_out_every-step<v_ip_steps",
+                                        "ceil(step/v_out_every)*v_out_every-step", "v_ip_steps")
+    << ")\nvariable ip_n equal $(floor((v_ip_steps-v_ip_a)/v_out_every))\n"
+    << "variable ip_r equal $(v_ip_steps-v_ip_a-v_ip_n*v_out_every)\nvariable ip_k equal 0\n"
+    << "run ${ip_a} post no\n"
+    << "variable ip_free equal $(" << Pick("floor(" + std::to_string(free_steps) + "/v_out_every)<v_ip_n",
+                                           "floor(" + std::to_string(free_steps) + "/v_out_every)", "v_ip_n")
+    << ")\nrun $(v_ip_free*v_out_every) pre no post no\nvariable ip_k equal ${ip_free}\n"
+    << "label ip_loop\nif \"$(v_ip_k>=v_ip_n) == 1\" then \"jump SELF ip_rest\"\n"
+    << "variable ip_m equal $(" << Pick("v_ip_n-v_ip_k<" + std::to_string(kIpWindowsPerRun), "v_ip_n-v_ip_k",
+                                        std::to_string(kIpWindowsPerRun)) << ")\n"
+    << "run $(v_ip_m*v_out_every) pre no post no\n"
+    << "variable QSmax equal $(" << Pick("f_forces[5]>v_QSmax", "f_forces[5]", "v_QSmax") << ")\n"
+    << "variable ip_k equal $(v_ip_k+v_ip_m)\njump SELF ip_loop\nlabel ip_rest\nrun ${ip_r} pre no post no\n"
+    << "print \"burrow: ip done at step $(step)\"\n"
+    << "variable vz_tip equal 0\nvariable vz_sh equal 0\nunfix forces\n"
+    << "print \"burrow: ip Q_S_max ${QSmax}\"\n";
+}
+
+// Wished in place (ip.install = "wished_in_place"; burrow's InstallProbeInPlace): the closed probe
+// stands with its cone point at ${z_start}; every grain that overlaps a part (the distance from its
+// centre to the part's solid below its radius, in the frame of the cone point) is deleted, then the
+// bed settles around the probe in runs of kWipSettleRun steps until E_kin / (M |g| d_mean) <
+// dem.settle_ke_ratio after at least 2 of them, or dem.settle_max_steps have run. No Q_S,max.
+void WishedInPlaceText(std::ostringstream& d, const Scene& sc, const ProbeDimensions& dims,
+                       const LiggghtsCycleInput& in) {
+  constexpr int kWipSettleRun = 2000;
+  const double h = ConeHeight(dims), Rc = dims.cone_radius, R_S = dims.shaft_radius;
+  const double z_tip_top = h + dims.tip_length, z_sb = z_tip_top + dims.neck_length;
+  // the distance from the grain's centre to a vertical cylinder's solid, squared, against r^2
+  auto cylinder = [&](double R, double lo, double hi) {
+    return "((v_wip_rho-" + N(R) + ")*(v_wip_rho>" + N(R) + "))^2+((" + N(lo) + "-v_wip_z)*(v_wip_z<" + N(lo) +
+           ")+(v_wip_z-" + N(hi) + ")*(v_wip_z>" + N(hi) + "))^2<c_wip_r^2";
+  };
+  const double L2 = Rc * Rc + h * h;
+  d << "\n# ---- wished in place (ip.install = wished_in_place): the closed probe stands with its cone point " << N(sc.ip.depth)
+    << " m\n# below the surface; every grain overlapping a part is deleted (the distance from its centre to the part's\n"
+       "# solid below its radius), then the bed settles around the probe (burrow's InstallProbeInPlace)\n"
+    << "print \"burrow: wished in place at step $(step): surface ${surface} m, cone point ${z_start} m\"\n"
+    << "compute wip_r all property/atom radius\n"
+    << "variable wip_rho atom sqrt(x*x+y*y)\nvariable wip_z atom z-${z_start}\n"
+    << "variable wip_shaft atom \"" << cylinder(R_S, z_sb, z_sb + dims.shaft_length) << "\"\n"
+    << "variable wip_tip atom \"" << cylinder(Rc, h, z_tip_top) << "\"\n";
+  std::string parts = "v_wip_shaft||v_wip_tip||v_wip_cone";
+  if (z_sb > z_tip_top + GeometryTolerance(dims)) {
+    d << "variable wip_neck atom \"" << cylinder(Rc, z_tip_top, z_sb) << "\"\n";
+    parts += "||v_wip_neck";
+  }
+  // the cone: inside it, or within r of its flank from the point (0, 0) to the rim (R_c, h) (its base
+  // is the tip anchor's bottom)
+  d << "variable wip_t atom v_wip_rho*" << N(Rc / L2) << "+v_wip_z*" << N(h / L2) << "\n"
+    << "variable wip_tc atom v_wip_t*(v_wip_t>0)*(v_wip_t<1)+(v_wip_t>=1)\n"
+    << "variable wip_cone atom \"(v_wip_z>=0)*(v_wip_z<=" << N(h) << ")*(v_wip_rho*" << N(h) << "<=v_wip_z*" << N(Rc)
+    << ")||(v_wip_rho-v_wip_tc*" << N(Rc) << ")^2+(v_wip_z-v_wip_tc*" << N(h) << ")^2<c_wip_r^2\"\n";
+  if (dims.cone_tilts) {
+    d << "variable wip_ball atom \"v_wip_rho^2+(v_wip_z-" << N(h) << ")^2<(" << N(Rc) << "+c_wip_r)^2\"\n";
+    parts += "||v_wip_ball";
+  }
+  d << "variable wip_gone atom \"" << parts << "\"\n"
+    << "# the count in thermo makes the radii current for the group's evaluation\n"
+    << "compute wip_count all reduce sum v_wip_gone\nthermo_style custom step atoms c_wip_count\n"
+    << "run 0 post no\nvariable wip_before equal $(count(all))\n"
+    << "group wip_gone variable wip_gone\ndelete_atoms group wip_gone compress yes\n"
+    << "print \"burrow: wished in place: removed $(v_wip_before-count(all)) of ${wip_before} grains\"\n";
+  d << "# the settling: E_kin / (M |g| d_mean) < " << N(sc.dem.settle_ke_ratio) << " (dem.settle_ke_ratio) after at least "
+    << 2 * kWipSettleRun << " steps, at most " << sc.dem.settle_max_steps << " (dem.settle_max_steps)\n"
+    << "compute wip_ke all ke\n" << (in.rotation_free ? "compute wip_ke_rot all erotate/sphere\n" : "")
+    << "compute wip_r_mean all reduce ave c_wip_r\n"
+    << "variable wip_ke_ratio equal (c_wip_ke" << (in.rotation_free ? "+c_wip_ke_rot" : "") << ")/(mass(all)*"
+    << N(sc.gravity.g) << "*2*c_wip_r_mean)\n"
+    << "thermo_style custom step atoms ke v_wip_ke_ratio\nthermo_modify lost warn norm no\nthermo " << kWipSettleRun
+    << "\nrun 0 post no\nvariable wip_step0 equal $(step)\n"
+    << "label wip_settle\nrun " << kWipSettleRun << " pre no post no\n"
+    << "if \"$(step-v_wip_step0) >= " << 2 * kWipSettleRun << " && ${wip_ke_ratio} < " << N(sc.dem.settle_ke_ratio)
+    << "\" then \"jump SELF wip_settled\"\n"
+    << "if \"$(step-v_wip_step0) >= " << sc.dem.settle_max_steps << "\" then \"jump SELF wip_not_settled\"\n"
+    << "jump SELF wip_settle\n"
+    << "label wip_not_settled\nprint \"burrow: wished in place not settled: E_kin ratio ${wip_ke_ratio} after "
+       "$(step-v_wip_step0) steps\"\njump SELF wip_end\n"
+    << "label wip_settled\nprint \"burrow: wished in place settled after $(step-v_wip_step0) steps: E_kin ratio "
+       "${wip_ke_ratio}\"\n"
+    << "label wip_end\nthermo_style custom step atoms ke\nthermo_modify lost warn norm no\nthermo 1000\n"
+    << "print \"burrow: ip Q_S_max ${QSmax}\"\n";
+}
+
 void ValidateLiggghtsCycle(const Scene& sc, int staves) {
-  if (sc.ip.install != "ip")
-    throw InputError("ip.install = " + sc.ip.install +
-                     ": the LIGGGHTS cycle deck installs the probe by the initial penetration only (allowed: ip)");
-  if (sc.probe.cone_motion != "translate")
-    throw InputError("probe.cone_motion = " + sc.probe.cone_motion +
-                     ": the LIGGGHTS cycle deck oscillates the cone by translation only (allowed: translate)");
+  if (sc.ip.install != "ip" && sc.ip.install != "wished_in_place")
+    throw InputError("ip.install = " + sc.ip.install + ": the LIGGGHTS cycle deck installs the probe by the initial "
+                     "penetration or wishes it in place (allowed: ip, wished_in_place)");
+  if (sc.probe.cone_motion != "translate" && sc.probe.cone_motion != "tilt")
+    throw InputError("probe.cone_motion = " + sc.probe.cone_motion + ": allowed: translate, tilt");
   if (sc.cycle.cycles != 1)
     throw InputError("cycle.cycles = " + std::to_string(sc.cycle.cycles) +
                      ": the LIGGGHTS cycle deck runs one cycle (allowed: 1)");
@@ -91,6 +198,7 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
                             chunks_to(cy.ER_T_max * R_c + overshoot, cy.contraction_velocity)};
   }
   out.parts = {"shaft", "neck", "tip", "cone"};
+  const bool wip = sc.ip.install == "wished_in_place";
   const int S = in.staves;
   const std::string TC = N(out.chunk * dt), C = std::to_string(out.chunk), DT = N(dt);
 
@@ -149,7 +257,8 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
         out.files.push_back({"meshes/" + name + ".stl", StlText(MeshPart(part, in.mesh_segments), name)});
       }
   }
-  d << "\n# ---- the probe for the IP: shaft, neck, tip anchor and cone as solid meshes; type 3 = probe material\n";
+  d << "\n# ---- the closed probe for the " << (wip ? "settling around it" : "IP")
+    << ": shaft, neck, tip anchor and cone as solid meshes; type 3 = probe material\n";
   for (const char* m : {"shaft", "neck", "tip", "cone"})
     d << "fix " << m << " all mesh/surface/stress file meshes/" << m << ".stl type 3 move 0 0 ${z_start}\n";
   d << "fix probe all wall/gran model hertz tangential history mesh n_meshes 4 meshes shaft neck tip cone limitForce on\n";
@@ -187,18 +296,35 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
     << "variable vr_S equal v_kin_S+v_srv_S\nvariable vr_T equal v_kin_T+v_srv_T\n"
     << "variable vz_S equal v_vz_sh\nvariable vz_T equal v_vz_tip\nvariable zero equal 0\n";
   const double period = OscillationPeriod(cy);
-  const bool oscillates = period > 0.0;
+  const bool oscillates = period > 0.0, tilts = dims.cone_tilts;
   if (oscillates) {
     // the cone point's lateral velocity in TPO: -v for oscillation_left, +v for oscillation_right,
     // -v for oscillation_back, repeated (DemCycleMachine::OscillationVelocity), every step
-    d << "# the cone's lateral oscillation (translate): -v " << N(cy.oscillation_left) << " s, +v "
+    const std::string L = N(cy.oscillation_left), LR = N(cy.oscillation_left + cy.oscillation_right);
+    d << "# the cone's lateral oscillation (" << sc.probe.cone_motion << "): the point at -v " << L << " s, +v "
       << N(cy.oscillation_right) << " s, -v " << N(cy.oscillation_back) << " s\n"
       << "variable t_osc equal (step-v_osc_step0)*" << DT << "\n"
       << "variable tau equal v_t_osc-" << N(period) << "*floor(v_t_osc/" << N(period) << ")\n"
-      << "variable vx_cone equal v_osc*" << N(cy.oscillation_velocity) << "*(2*(v_tau>=" << N(cy.oscillation_left)
-      << ")*(v_tau<" << N(cy.oscillation_left + cy.oscillation_right) << ")-1)\n";
+      << "variable vx_point equal v_osc*" << N(cy.oscillation_velocity) << "*(2*(v_tau>=" << L << ")*(v_tau<" << LR
+      << ")-1)\n";
+    // the point's offset: over whole periods and within the period
+    const double v = cy.oscillation_velocity;
+    const double drift = v * (cy.oscillation_right - cy.oscillation_left - cy.oscillation_back);
+    d << "variable x_point equal " << N(v) << "*((v_tau<" << L << ")*(0-v_tau)+(v_tau>=" << L << ")*(v_tau<" << LR
+      << ")*(v_tau-" << N(2.0 * cy.oscillation_left) << ")+(v_tau>=" << LR << ")*(0"
+      << signed_term(false, cy.oscillation_right - cy.oscillation_left, "1") << "-(v_tau-" << LR << ")))"
+      << (drift != 0.0 ? signed_term(false, drift, "floor(v_t_osc/" + N(period) + ")") : "") << "\n";
+    if (tilts) {
+      // the cone turns about the centre of its base (its ball), carried down by the linear move: the
+      // point's offset x = h sin(tilt) follows the schedule, so d tilt / dt = v_x / (h cos(tilt))
+      // (MakeProbeParts)
+      d << "variable vx_cone equal 0\n"
+        << "variable om_cone equal v_vx_point/(" << N(h_cone) << "*sqrt(1-(v_x_point/" << N(h_cone) << ")^2))\n";
+    } else {
+      d << "variable vx_cone equal v_vx_point\n";
+    }
   } else {
-    d << "variable vx_cone equal 0\n";
+    d << "variable vx_cone equal 0\n" << (tilts ? "variable om_cone equal 0\n" : "");
   }
   for (int k = 0; k < S; ++k) {
     d << "variable vx_" << shaft[k] << " equal 0" << signed_term(false, c[k], "v_vr_S") << "\nvariable vy_" << shaft[k]
@@ -222,54 +348,30 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
                         "stage", "nchunk", "mF_S", "mF_T", "mQ_T", "mQ_S", "QSmax", "Fpk", "held", "cycle_step0"})
     d << "variable " << v << " equal 0\n";
   d << "variable gain_S equal 0\nvariable gain_T equal 0\nvariable osc_step0 equal 0\n"
-    << "variable vz_tip equal " << N(-sc.ip.velocity) << "\nvariable vz_sh equal " << N(-sc.ip.velocity) << "\n";
+    << "variable vz_tip equal " << N(wip ? 0.0 : -sc.ip.velocity) << "\nvariable vz_sh equal "
+    << N(wip ? 0.0 : -sc.ip.velocity) << "\n";
 
   // ---- motion and the IP's output
   d << "fix move_shaft all move/mesh mesh shaft linear/variable v_zero v_zero v_vz_S\n"
        "fix move_tip all move/mesh mesh tip linear/variable v_zero v_zero v_vz_T\n"
        "fix move_neck all move/mesh mesh neck linear/variable v_zero v_zero v_vz_T\n"
        "fix move_cone all move/mesh mesh cone linear/variable v_vx_cone v_zero v_vz_T\n";
-  const int Ki = in.ip_sample_every, E = in.ip_output_every;
-  if (Ki < 1 || E % Ki != 0) throw InputError("LIGGGHTS cycle deck: the IP output interval must be a multiple of its sampling");
-  d << "# forces.txt as the IP deck writes it (parts shaft, neck, tip, cone), the loads sampled every " << Ki
-    << " steps\n# (out_every must stay a multiple of " << Ki << ")\n"
-    << "variable ip_step0 equal $(step)\n"
-    << "fix forces all ave/time " << Ki << " $(v_out_every/" << Ki << ") ${out_every} v_t v_z_cone f_shaft[1] f_shaft[2] "
-       "f_shaft[3] f_neck[1] f_neck[2] f_neck[3] f_tip[1] f_tip[2] f_tip[3] f_cone[1] f_cone[2] f_cone[3] file forces.txt\n"
-    << "thermo_style custom step atoms ke\nthermo_modify lost warn norm no\nthermo 1000\n";
-
-  // ---- IP: one run while the shaft is above the grains, then runs of kIpWindowsPerRun forces.txt
-  // windows, Q_S,max the largest shaft window mean at their ends
-  const double r_max = 0.5 * in.grain_diameter_max;
-  const long free_steps =
-      std::max(0L, long(std::floor((in.start_above_surface + z_shaft_bot - 2.0 * r_max) / (sc.ip.velocity * dt))));
-  d << "\n# ---- initial penetration at ip.velocity = " << N(sc.ip.velocity)
-    << " m/s: one run while the shaft is a grain or more above the surface, then\n"
-       "# runs of " << kIpWindowsPerRun << " forces.txt windows; Q_S,max = the largest shaft window mean at their ends\n"
-    << "print \"burrow: ip starts at step ${ip_step0}: surface ${surface} m, cone point ${z_start} m\"\n"
-    << "variable ip_a equal $(" << Pick("ceil(step/v_out_every)*v_out_every-step<v_ip_steps",
-                                        "ceil(step/v_out_every)*v_out_every-step", "v_ip_steps")
-    << ")\nvariable ip_n equal $(floor((v_ip_steps-v_ip_a)/v_out_every))\n"
-    << "variable ip_r equal $(v_ip_steps-v_ip_a-v_ip_n*v_out_every)\nvariable ip_k equal 0\n"
-    << "run ${ip_a} post no\n"
-    << "variable ip_free equal $(" << Pick("floor(" + std::to_string(free_steps) + "/v_out_every)<v_ip_n",
-                                           "floor(" + std::to_string(free_steps) + "/v_out_every)", "v_ip_n")
-    << ")\nrun $(v_ip_free*v_out_every) pre no post no\nvariable ip_k equal ${ip_free}\n"
-    << "label ip_loop\nif \"$(v_ip_k>=v_ip_n) == 1\" then \"jump SELF ip_rest\"\n"
-    << "variable ip_m equal $(" << Pick("v_ip_n-v_ip_k<" + std::to_string(kIpWindowsPerRun), "v_ip_n-v_ip_k",
-                                        std::to_string(kIpWindowsPerRun)) << ")\n"
-    << "run $(v_ip_m*v_out_every) pre no post no\n"
-    << "variable QSmax equal $(" << Pick("f_forces[5]>v_QSmax", "f_forces[5]", "v_QSmax") << ")\n"
-    << "variable ip_k equal $(v_ip_k+v_ip_m)\njump SELF ip_loop\nlabel ip_rest\nrun ${ip_r} pre no post no\n"
-    << "print \"burrow: ip done at step $(step)\"\n"
-    << "variable vz_tip equal 0\nvariable vz_sh equal 0\nunfix forces\n"
-    << "print \"burrow: ip Q_S_max ${QSmax}\"\n";
+  if (tilts)  // superposed on the linear move: the origin (the base's centre) moves with it
+    d << "fix tilt_cone all move/mesh mesh cone rotate/variable origin 0 0 $(v_z_start+" << N(h_cone)
+      << ") axis 0 -1 0 omega v_om_cone\n";
+  if (wip) {
+    d << "thermo_style custom step atoms ke\nthermo_modify lost warn norm no\nthermo 1000\n";
+    WishedInPlaceText(d, sc, dims, in);
+  } else {
+    IpText(d, sc, dims, in);
+  }
   // the anchors as staves where the solid anchors stopped (the grains' tangential history with the
   // probe restarts: the wall fix is made again)
   d << "\n# ---- the anchors as " << S << " staves each (closed wedges of 2 pi / " << S
     << "), moved radially along their mid-angles: LIGGGHTS\n# cannot deform a mesh. They replace the solid anchors "
        "where the IP left them.\n"
-    << "variable z_now equal $(v_z_start-" << N(sc.ip.velocity) << "*v_ip_steps*" << DT << ")\n"
+    << (wip ? std::string("variable z_now equal ${z_start}\n")
+            : "variable z_now equal $(v_z_start-" + N(sc.ip.velocity) + "*v_ip_steps*" + DT + ")\n")
     << "unfix move_shaft\nunfix move_tip\nunfix probe\nunfix shaft\nunfix tip\n";
   for (const auto& m : out.meshes)
     if (m != "neck" && m != "cone")
@@ -436,6 +538,7 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
     << "if \"$(v_adv_T>=" << lim << "*(1-1e-9)) == 1\" then \"variable end string C4\" \"jump SELF TPO_end\"\n"
     << C3 << timeout << "TPO_end\"\njump SELF TPO_loop\n"
     << "label TPO_end\nvariable vz_tip equal 0\nvariable osc equal 0\nvariable ctl_S equal 0\n" << QT_end
+    << (oscillates ? "print \"burrow: cone point offset at the end of TPO $(v_x_point) m\"\n" : "")
     << stage_end("TPO", "QT_end").substr(std::string("label TPO_end\n").size())
     << "if \"$(v_adv_T<" << N(1e-3 * 2.0 * R_c) << ") == 1\" then \"variable end string no_advance\" \"jump SELF cycle_stop\"\n";
 
@@ -479,6 +582,8 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
     << "print \"burrow: cycle done at step $(step)\"\njump SELF cycle_end\n"
     << "label cycle_stop\nprint \"burrow: cycle stopped ${end} at step $(step)\"\n"
     << "label cycle_end\nvariable kin_S equal 0\nvariable kin_T equal 0\nvariable ctl_S equal 0\nvariable ctl_T equal 0\n"
+    << "# the cone's mesh where the cycle left it (its point's offset: the oscillation's end; run 0 moves nothing)\n"
+    << "unfix cyc_out\nunfix cyc\ndump cone_end all mesh/stl 1 cone_end*.stl cone\nrun 0\nundump cone_end\n"
     << "jump SELF deck_end\n";
 
   // ---- the cost probe: chunks of the peak test's expansion, timed. `cpu` (the run's loop time) is

@@ -10,6 +10,12 @@
 // 2 u sin(pi / staves) as it expands. The anchor's radial force is the sum of the staves' forces
 // along their mid-angles.
 //
+// The cone's oscillation (probe.cone_motion): "translate" moves the cone mesh sideways by
+// move/mesh linear/variable; "tilt" turns it, joined to its ball (stl.h MeshPart), about the centre
+// of its base by move/mesh rotate/variable superposed on the linear move (LIGGGHTS carries the second
+// move's origin along with the first), at d tilt / dt = v_x / (h_cone cos(tilt)) so that its point
+// follows the oscillation's schedule as in burrow's DEM.
+//
 // The deck runs in chunks of `chunk` steps (dem.load_filter_time / dt: the chunk mean of the loads,
 // fix ave/time, stands in for burrow's low-pass filter). Every velocity is constant over a chunk
 // (the cone's oscillation aside, a formula of the step), so the displacements and the works follow
@@ -43,6 +49,7 @@ struct LiggghtsCycleInput {
   double dt = 0.0;              ///< [s] the probe stages' time step
   double start_above_surface = 0.0;  ///< [m] the cone point starts this high above the surface (IP)
   double grain_diameter_max = 0.0;   ///< [m] the largest grain (the shaft meets grains a grain above the surface)
+  bool rotation_free = false;   ///< the grains rotate (the settling's kinetic energy counts the rotation)
   int mesh_segments = 48;       ///< [-] sectors around the axis of the solid parts (neck, cone)
   int staves = 6;               ///< [-] staves per anchor
   int ip_output_every = 5;      ///< [steps] forces.txt averaging interval of the IP (a multiple of ip_sample_every)
@@ -77,14 +84,16 @@ struct LiggghtsCycleDeck {
 };
 
 /// Throws InputError (one line naming the key, its value and what is allowed) when the scene asks for
-/// a cycle this deck cannot run: ip.install other than "ip", probe.cone_motion other than
-/// "translate", cycle.cycles other than 1, staves outside [4, 64].
+/// a cycle this deck cannot run: ip.install other than "ip" or "wished_in_place", probe.cone_motion
+/// other than "translate" or "tilt", cycle.cycles other than 1, staves outside [4, 64].
 void ValidateLiggghtsCycle(const Scene& scene, int staves);
 
 /// The deck text from the probe's meshes on: the meshes placed with the cone point at ${z_start}
-/// (defined before), the IP to ip.depth at ip.velocity (forces.txt as for --stage ip), the peak test,
-/// the six stages, cycle.txt; the cost probe. Expects the variables `surface`, `z_start` and
-/// `cycle_probe_chunks` and the physics defined.
+/// (defined before: above the surface for the IP, at ip.depth for wished in place), the IP to
+/// ip.depth at ip.velocity (forces.txt as for --stage ip) or the probe wished in place (the grains
+/// it overlaps deleted, the bed settled around it), the peak test, the six stages, cycle.txt, the
+/// cone's mesh at the end (cone_end<step>.stl); the cost probe. Expects the variables `surface`,
+/// `z_start` and `cycle_probe_chunks` and the physics defined.
 LiggghtsCycleDeck LiggghtsCycleText(const Scene& scene, const LiggghtsCycleInput& in);
 
 }  // namespace burrow::dem

@@ -163,7 +163,9 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
     throw InputError("--mesh-segments = " + std::to_string(opt.mesh_segments) + ": must be in [8, 1024]");
   if (opt.output_every < 0)
     throw InputError("--output-every = " + std::to_string(opt.output_every) + " steps: must be >= 0 (0: automatic)");
-  const bool ip = opt.stage == "ip" || cycle;  // the cycle starts with the initial penetration
+  const bool ip = opt.stage == "ip" || cycle;  // the cycle starts with the installation
+  // the cycle's probe wished in place: no initial penetration (stage ip always pushes the probe in)
+  const bool wip = cycle && sc.ip.install == "wished_in_place";
   if (ip && sc.ip.depth > 0.9 * setup.bed_height)
     throw InputError("ip.depth = " + FormatValue(sc.ip.depth) + " m: the DEM bed is " + FormatValue(setup.bed_height) +
                      " m high (dem.chamber_scale x chamber.height); use ip.depth <= 0.9 x the bed height");
@@ -183,7 +185,9 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
   deck.start_above_surface = 1e-3;  // as burrow dem --stage ip
   deck.probe_length = h_cone + dims.tip_length + dims.neck_length + dims.shaft_length;
   const double travel = deck.start_above_surface + sc.ip.depth;
-  deck.ip_steps = ip ? std::int64_t(std::ceil(travel / sc.ip.velocity / model.dt)) : 0;
+  deck.ip_steps = ip && !wip ? std::int64_t(std::ceil(travel / sc.ip.velocity / model.dt)) : 0;
+  deck.wished_in_place = wip;
+  if (wip) deck.wip_settle_max_steps = sc.dem.settle_max_steps;
   deck.output_every = opt.output_every > 0 ? opt.output_every : int(std::max<std::int64_t>(1, deck.ip_steps / 400));
   // the cycle deck samples the IP's loads every kIpSample steps: the interval is a multiple of it
   constexpr int kIpSample = 5;
@@ -232,7 +236,7 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
     d << "variable settle_max_steps index " << deck.settle_max_steps << "   # [steps] per settling phase\n"
       << "variable settle_check index " << deck.settle_check << "   # [steps] between stopping checks\n";
   }
-  if (ip)
+  if (ip && !wip)
     d << "variable ip_steps index " << deck.ip_steps << "   # [steps] initial penetration (cone point "
       << N(deck.start_above_surface) << " m above the surface to " << N(sc.ip.depth) << " m below at "
       << N(sc.ip.velocity) << " m/s)\n"
@@ -334,8 +338,11 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
   }
 
   if (ip) {
-    d << "\n# ---- initial penetration: the closed probe down the chamber's axis at ip.velocity = " << N(sc.ip.velocity)
-      << " m/s\n";
+    if (wip)
+      d << "\n# ---- installation: the closed probe wished in place on the chamber's axis\n";
+    else
+      d << "\n# ---- initial penetration: the closed probe down the chamber's axis at ip.velocity = " << N(sc.ip.velocity)
+        << " m/s\n";
     if (opt.bed) {
       d << "# the bed's mean surface as burrow measured it (MeasureSettledBed)\nvariable surface equal "
         << N(opt.bed_surface) << "\n";
@@ -353,12 +360,17 @@ LiggghtsDeck MakeLiggghtsDeck(const Scene& sc, const BedSetup& setup, const Ligg
         << "variable surface_now equal c_solid*(${slab_hi}-${slab_lo})/c_slab_solid\n"
         << "thermo_style custom step atoms v_surface_now\n" << kThermoModify << "run 0\nvariable surface equal ${surface_now}\n";
     }
-    d << "variable z_start equal ${surface}+" << N(deck.start_above_surface) << "\n";
+    if (wip)
+      d << "# the probe wished in place: its cone point ip.depth below the surface\nvariable z_start equal ${surface}-"
+        << N(sc.ip.depth) << "\n";
+    else
+      d << "variable z_start equal ${surface}+" << N(deck.start_above_surface) << "\n";
     if (cycle) {
       LiggghtsCycleInput in;
       in.dt = model.dt;
       in.start_above_surface = deck.start_above_surface;
       in.grain_diameter_max = 2.0 * r_max;
+      in.rotation_free = model.spec.rotation_free;
       in.mesh_segments = opt.mesh_segments;
       in.staves = opt.staves;
       in.ip_output_every = deck.output_every;

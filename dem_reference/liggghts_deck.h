@@ -83,7 +83,9 @@ struct LiggghtsDeck {
   double ip_velocity = 0.0;         ///< [m/s] cone speed (downwards)
   double ip_depth = 0.0;            ///< [m] final cone-point depth below the surface
   double start_above_surface = 0.0; ///< [m] the cone point starts this high above the surface
-  std::int64_t ip_steps = 0;        ///< [steps] of the initial penetration
+  std::int64_t ip_steps = 0;        ///< [steps] of the initial penetration (0: none, the probe wished in place)
+  bool wished_in_place = false;     ///< the cycle's probe is wished in place (ip.install), no IP
+  std::int64_t wip_settle_max_steps = 0;  ///< [steps] at most, the settling around the wished-in-place probe
   int output_every = 0;             ///< [steps] force averaging interval
   std::int64_t settle_max_steps = 0;///< [steps] per settling phase (0: no settling, burrow's bed)
   std::int64_t settle_check = 0;    ///< [steps] between settling checks

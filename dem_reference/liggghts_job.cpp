@@ -54,6 +54,15 @@ LiggghtsCost EstimateLiggghtsCost(const LiggghtsDeck& deck, double g, const RomS
   }
   c.ip_steps = deck.ip_steps;
   if (c.ip_steps > 0) add("initial penetration", c.ip_steps, c.step_core_seconds, "exact");
+  if (deck.wished_in_place) {
+    // burrow's own settling around the DEM reference's probe (0.32 m deep) took 228,000 and 66,000
+    // steps at 1 and 15 g: 0.52 and 0.59 of this free-fall time
+    c.wip_settle_steps = std::min(deck.wip_settle_max_steps,
+                                  std::int64_t(std::ceil(std::sqrt(2.0 * deck.ip_depth / g) / deck.dt)));
+    add("wished in place: the settling around the probe", c.wip_settle_steps, c.step_core_seconds,
+        "estimate: one free-fall time over ip.depth, at most dem.settle_max_steps (burrow's DEM reference settled "
+        "in 0.52-0.59 of it at 1 and 15 g)");
+  }
   if (deck.cycle_chunk > 0) {
     // the staves' overhead on every rank
     c.cycle_step_core_seconds = (double(deck.particles) + c.ranks * kLiggghtsCycleStepOverhead) / kLiggghtsRate;
@@ -108,6 +117,10 @@ std::string DeckReadme(const LiggghtsDeck& deck, const Scene& sc, const Liggghts
     r << "| initial penetration | " << deck.ip_steps << " steps: cone point from " << FormatValue(deck.start_above_surface)
       << " m above the surface to " << FormatValue(deck.ip_depth) << " m below at " << FormatValue(deck.ip_velocity)
       << " m/s; forces averaged every " << deck.output_every << " steps into forces.txt |\n";
+  if (deck.wished_in_place)
+    r << "| installation | wished in place: the closed probe stands with its cone point " << FormatValue(deck.ip_depth)
+      << " m below the surface, the grains it overlaps are deleted and the bed settles around it (at most "
+      << deck.wip_settle_max_steps << " steps) |\n";
   if (deck.cycle_chunk > 0)
     r << "| cycle | the peak test and one six-stage cycle, the anchors as " << deck.staves << " staves each ("
       << deck.meshes.size() << " meshes), checked every " << deck.cycle_chunk << " steps (a chunk, "
@@ -126,14 +139,16 @@ std::string DeckReadme(const LiggghtsDeck& deck, const Scene& sc, const Liggghts
          "liggghts` then reports status not_settled); job.slurm passes it too.";
   r << "\n\nOn a cluster: `sbatch job.slurm` in this folder (" << cost.ranks << " ranks, "
     << SlurmTime(cost.wall_hours) << "; edit the account, partition and module lines for your site). The folder "
-       "must be on a file system the compute nodes share; the run writes log.liggghts, forces.txt"
-    << (deck.cycle_chunk > 0 ? ", cycle.txt" : "") << (deck.ip_steps == 0 ? ", bed_settled.data" : "")
+       "must be on a file system the compute nodes share; the run writes log.liggghts"
+    << (deck.wished_in_place ? "" : ", forces.txt") << (deck.cycle_chunk > 0 ? ", cycle.txt, cone_end*.stl" : "")
+    << (deck.ip_steps == 0 && !deck.wished_in_place ? ", bed_settled.data" : "")
     << " into it.\n\n"
-    << "## Read the results back\n\nCopy the folder back whole (or at least deck.json, log.liggghts, forces.txt"
-    << (deck.cycle_chunk > 0 ? ", cycle.txt" : "") << "), then\n\n```sh\nburrow import liggghts " << out_dir
-    << " --json summary.json --csv ip.csv\n```\n\n"
+    << "## Read the results back\n\nCopy the folder back whole (or at least deck.json, log.liggghts"
+    << (deck.wished_in_place ? "" : ", forces.txt") << (deck.cycle_chunk > 0 ? ", cycle.txt" : "")
+    << "), then\n\n```sh\nburrow import liggghts " << out_dir << " --json summary.json"
+    << (deck.wished_in_place ? "" : " --csv ip.csv") << "\n```\n\n"
     << (deck.cycle_chunk > 0
-            ? "writes the summary of `burrow dem --stage cycle`: the IP, F_S,r,peak and the targets, the stage table "
+            ? "writes the summary of `burrow dem --stage cycle`: the installation, F_S,r,peak and the targets, the stage table "
               "with each stage's end criterion, the works; exit status 3 (the summary still written) when the run did "
               "not complete.\n\n"
             : "")
@@ -160,7 +175,7 @@ std::string DeckReadme(const LiggghtsDeck& deck, const Scene& sc, const Liggghts
     r << "| " << p.name << " | " << p.steps << " | " << Sci(p.seconds) << " | "
       << (p.rom_seconds >= 0.0 ? Sci(p.rom_seconds) : std::string("")) << " | " << p.basis << " | "
       << Fixed(p.core_hours, 2) << " |\n";
-  r << "| **total** | " << cost.settle_steps + cost.ip_steps + cost.cycle_steps << " | | | | **"
+  r << "| **total** | " << cost.settle_steps + cost.ip_steps + cost.wip_settle_steps + cost.cycle_steps << " | | | | **"
     << Fixed(cost.core_hours, 2) << "** |\n";
   r << "\nTotal about " << Fixed(cost.core_hours, 2) << " core-hours; job.slurm asks for " << cost.ranks
     << " ranks and " << SlurmTime(cost.wall_hours) << " (twice the ideal time: 50 % parallel efficiency). "

@@ -47,7 +47,7 @@ RomStageTimes RomStageTimesOf(const RunSummary& rom, const std::string& source);
 
 /// One part of a deck's run in the cost estimate.
 struct LiggghtsCostPart {
-  std::string name;               ///< "settling", "initial penetration", "peak test", "SE" .. "TAC"
+  std::string name;               ///< "settling", "initial penetration" (or the wished-in-place settling), "peak test", "SE" .. "TAC"
   std::int64_t steps = 0;         ///< [steps]
   double seconds = 0.0;           ///< [s] simulated time (steps x dt)
   double rom_seconds = -1.0;      ///< [s] the ROM's duration of the stage (< 0: none)
@@ -60,6 +60,7 @@ struct LiggghtsCostPart {
 struct LiggghtsCost {
   std::vector<LiggghtsCostPart> parts;          ///< in the order the deck runs them
   std::int64_t settle_steps = 0, ip_steps = 0;  ///< [steps] settling (estimate), initial penetration (exact)
+  std::int64_t wip_settle_steps = 0;            ///< [steps] the settling around a wished-in-place probe (estimate)
   std::int64_t cycle_steps = 0;                 ///< [steps] peak test and the six stages (estimate)
   double step_core_seconds = 0.0;               ///< [core-s] per settling or IP step
   double cycle_step_core_seconds = 0.0;         ///< [core-s] per cycle step on `ranks` ranks

@@ -195,7 +195,25 @@ LiggghtsImport ImportLiggghtsRun(const std::string& dir, const std::string& log_
   const LiggghtsLog log = ParseLiggghtsLog(ReadTextFile(log_path, "LIGGGHTS log"));
   const std::string stage = m.at("stage");
   out.stage = stage;
-  const int particles = m.at("particles");
+  const bool wip = stage == "cycle" && m.at("cycle").value("ip_install", "ip") == "wished_in_place";
+  // wished in place: the deck's notes on the installation (the grains it deleted leave the count)
+  struct {
+    bool placed = false, settled = false;
+    double surface = -1.0, cone_point = 0.0, ke_ratio = 0.0;
+    int removed = 0, before = 0;
+    long long steps = 0;
+  } w;
+  if (wip)
+    for (const auto& n : log.notes) {
+      if (std::sscanf(n.c_str(), "wished in place at step %*d: surface %lf m, cone point %lf m", &w.surface,
+                      &w.cone_point) == 2)
+        w.placed = true;
+      std::sscanf(n.c_str(), "wished in place: removed %d of %d grains", &w.removed, &w.before);
+      if (std::sscanf(n.c_str(), "wished in place settled after %lld steps: E_kin ratio %lf", &w.steps, &w.ke_ratio) == 2)
+        w.settled = true;
+      std::sscanf(n.c_str(), "wished in place not settled: E_kin ratio %lf after %lld steps", &w.ke_ratio, &w.steps);
+    }
+  const int particles = int(m.at("particles")) - w.removed;
 
   RunStatus status = RunStatus::Ok;
   std::string message;
@@ -219,7 +237,15 @@ LiggghtsImport ImportLiggghtsRun(const std::string& dir, const std::string& log_
   nlohmann::json notes = log.notes;
   summary["bed"] = {{"source", m.at("bed")}, {"particles", log.atoms}, {"notes", notes}};
   LiggghtsIp ip_result;
-  if (stage == "ip" || stage == "cycle") {
+  if (wip) {
+    if (!w.placed) throw InputError(log_path + ": no \"burrow: wished in place at step\" line (the deck stopped before it)");
+    ip_result.depth_end = w.surface - w.cone_point;
+    summary["ip"] = {{"depth", ip_result.depth_end}, {"Q_T_end", 0.0}, {"Q_S_max", 0.0}, {"surface_height", w.surface},
+                     {"steps", 0}};
+    summary["install"] = {{"method", "wished_in_place"}, {"removed_grains", w.removed}, {"grains_before", w.before},
+                          {"settle_steps", w.steps}, {"ke_ratio", w.ke_ratio}, {"settled", w.settled},
+                          {"source", "liggghts"}};
+  } else if (stage == "ip" || stage == "cycle") {
     const std::string forces_path = dir + "/forces.txt";
     if (!fs::exists(forces_path))
       throw InputError(forces_path + ": not found (the deck writes it during the initial penetration)");
@@ -296,6 +322,7 @@ LiggghtsImport ImportLiggghtsRun(const std::string& dir, const std::string& log_
     for (const auto& [k, v] : summary["ip"].items())
       if (!j["ip"].contains(k)) j["ip"][k] = v;
     j["bed"] = summary["bed"];
+    if (wip) j["install"] = summary["install"];
     j["solver"] = {{"wall_time_s", log.loop_time}, {"ranks", log.ranks}, {"steps", log.steps},
                    {"particles", log.atoms}, {"log", log_path}};
     j["cycle_deck"] = {{"F_S_r_target", c.deck_F_S_r_target},

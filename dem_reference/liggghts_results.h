@@ -85,8 +85,10 @@ struct LiggghtsImport {
   std::string message;     ///< why, for a status other than Ok
 };
 
-/// Reads DIR/deck.json, the LIGGGHTS log (`log_file`, "" for DIR/log.liggghts) and, for an IP deck,
-/// DIR/forces.txt; a cycle deck's summary is burrow dem --stage cycle's (ToJson) with the IP's details. Throws InputError naming the file when one is missing or not what the deck
+/// Reads DIR/deck.json, the LIGGGHTS log (`log_file`, "" for DIR/log.liggghts) and, for a deck with an
+/// IP, DIR/forces.txt; a cycle deck's summary is burrow dem --stage cycle's (ToJson) with the IP's
+/// details, or with the probe wished in place its `install` record (the grains the deck deleted are
+/// not counted as lost). Throws InputError naming the file when one is missing or not what the deck
 /// wrote; a run that failed is a status, not an exception.
 LiggghtsImport ImportLiggghtsRun(const std::string& dir, const std::string& log_file);
 

@@ -1,5 +1,6 @@
 #include "dem_reference/stl.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -26,6 +27,47 @@ void Add(std::vector<Triangle>& mesh, const Vec& a, const Vec& b, const Vec& c) 
 
 }  // namespace
 
+namespace {
+
+// The half-profile of a part in (rho, z), counter-clockwise: its profile's vertices, or for a part
+// with a ball (the tilting cone) the outline of the union of its profile solid and the ball, as
+// SpherePartContact sees it: from the cone's point up its flank to where the flank enters the ball,
+// then the ball's meridian up to its top on the axis. Arc vertices lie on the sphere, at about the
+// angular spacing of the n_segments sectors. The part's tilt is not applied (the engine turns it).
+std::vector<std::array<double, 2>> HalfProfile(const ProbePart& part, int n_segments) {
+  std::vector<std::array<double, 2>> pr;
+  if (part.ball_radius <= 0.0) {
+    for (int k = 0; k < part.n_vertices; ++k) pr.push_back({part.rho[k], part.z[k]});
+    return pr;
+  }
+  if (part.kind != ProbePartKind::Cone || part.n_vertices != 3)
+    throw InputError("mesh: only the cone can carry a ball (the tilting cone's joint)");
+  const double R = part.ball_radius, Rc = part.rho[1], zc = part.pivot_z;
+  const double h = zc - part.z[0];  // the point lies h below the ball's centre, the rim Rc off the axis at its height
+  // the flank from the rim (Rc, 0) to the point (0, -h), relative to the centre: (Rc (1 - s), -h s);
+  // it meets the sphere |.| = R where (Rc^2 + h^2) s^2 - 2 Rc^2 s + Rc^2 - R^2 = 0, the larger root
+  const double a = Rc * Rc + h * h, b = -2.0 * Rc * Rc, c = Rc * Rc - R * R;
+  const double disc = b * b - 4.0 * a * c;
+  double phi0 = -0.5 * kPi;  // the arc starts at the ball's bottom when the point is inside the ball
+  if (disc >= 0.0) {
+    const double s = (-b + std::sqrt(disc)) / (2.0 * a);
+    if (s < 1.0) {
+      const double rho_i = Rc * (1.0 - s), z_i = -h * s;
+      pr.push_back({0.0, zc - h});
+      phi0 = std::atan2(z_i, rho_i);
+    }
+  }
+  const int n_arc = std::max(2, int(std::ceil((0.5 * kPi - phi0) / (2.0 * kPi / n_segments))));
+  for (int k = 0; k <= n_arc; ++k) {
+    const double phi = phi0 + (0.5 * kPi - phi0) * k / n_arc;
+    const bool pole = k == n_arc || (k == 0 && phi0 == -0.5 * kPi);  // on the axis exactly
+    pr.push_back({pole ? 0.0 : R * std::cos(phi), zc + R * std::sin(phi)});
+  }
+  return pr;
+}
+
+}  // namespace
+
 std::vector<Triangle> MeshPart(const ProbePart& part, int n_segments) {
   if (n_segments < 3)
     throw InputError("mesh segments = " + std::to_string(n_segments) + ": at least 3 sectors around the axis");
@@ -34,9 +76,10 @@ std::vector<Triangle> MeshPart(const ProbePart& part, int n_segments) {
     double a = 2.0 * kPi * s / n_segments;
     return Vec{part.axis_x + rho * std::cos(a), part.axis_y + rho * std::sin(a), z};
   };
-  const int n = part.n_vertices;
+  const std::vector<std::array<double, 2>> pr = HalfProfile(part, n_segments);
+  const int n = int(pr.size());
   for (int k = 0; k < n; ++k) {
-    double r0 = part.rho[k], z0 = part.z[k], r1 = part.rho[(k + 1) % n], z1 = part.z[(k + 1) % n];
+    double r0 = pr[k][0], z0 = pr[k][1], r1 = pr[(k + 1) % n][0], z1 = pr[(k + 1) % n][1];
     if (r0 == 0.0 && r1 == 0.0) continue;  // the axis
     // the profile is counter-clockwise in (rho, z): revolving edge (0 -> 1) with increasing angle
     // gives outward faces for the order (p0(s), p1(s), p1(s+1)), (p0(s), p1(s+1), p0(s+1))

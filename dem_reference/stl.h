@@ -17,7 +17,9 @@ struct Triangle {
   std::array<double, 3> normal{};       ///< [-] outward unit normal
 };
 
-/// The closed surface of a part, n_segments >= 3 sectors around the axis (throws InputError).
+/// The closed surface of a part, n_segments >= 3 sectors around the axis (throws InputError). A part
+/// with a ball (the tilting cone: ProbePart::ball_radius > 0) is the union of its profile solid and
+/// the ball, upright (the engine turns it about the ball's centre).
 std::vector<Triangle> MeshPart(const ProbePart& part, int n_segments);
 
 /// A stave of a cylinder split along its axis: the closed wedge of the cylinder of radius R [m] about

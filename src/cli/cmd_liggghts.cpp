@@ -102,11 +102,13 @@ void RunExport(const ExportArgs& a) {
         {"depth", deck.ip_depth},
         {"start_above_surface", deck.start_above_surface},
         {"steps", deck.ip_steps},
+        {"install", deck.wished_in_place ? "wished_in_place" : "ip"},
         {"output_every", deck.output_every}}},
       {"settle", {{"max_steps", deck.settle_max_steps}, {"check", deck.settle_check}}},
       {"box", {{"lo", deck.box.lo}, {"hi", deck.box.hi}}},
       {"cost", {{"settle_steps_estimate", cost.settle_steps},
                 {"ip_steps", cost.ip_steps},
+                {"wip_settle_steps_estimate", cost.wip_settle_steps},
                 {"cycle_steps_estimate", cost.cycle_steps},
                 {"core_hours", cost.core_hours},
                 {"ranks", cost.ranks},
@@ -152,8 +154,12 @@ void RunExport(const ExportArgs& a) {
               deck.particles, a.bed.empty() ? "LIGGGHTS-settled" : "burrow's", a.stage.c_str());
   std::printf("  run:  cd %s && mpirun -np 2 liggghts -in in.burrow -echo none -screen /dev/null -log log.liggghts%s\n",
               a.out.c_str(), DeckRunVars(deck, cost).c_str());
-  std::printf("  cost: about %.3g core-hours (%lld settling steps estimated, %lld IP steps", cost.core_hours,
-              static_cast<long long>(cost.settle_steps), static_cast<long long>(cost.ip_steps));
+  std::printf("  cost: about %.3g core-hours (%lld settling steps estimated, ", cost.core_hours,
+              static_cast<long long>(cost.settle_steps));
+  if (deck.wished_in_place)
+    std::printf("wished in place: %lld settling steps estimated", static_cast<long long>(cost.wip_settle_steps));
+  else
+    std::printf("%lld IP steps", static_cast<long long>(cost.ip_steps));
   if (deck.cycle_chunk > 0) std::printf(", %lld cycle steps estimated", static_cast<long long>(cost.cycle_steps));
   std::printf("); job.slurm: %d ranks, %.3g h (README.md)\n", cost.ranks, cost.wall_hours);
 }

@@ -9,6 +9,7 @@
 // Skipped, with a message, only when liggghts or mpirun is absent.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -27,23 +28,28 @@ namespace {
 namespace fs = std::filesystem;
 using burrow_test::Burrow;
 
+const char* const names[] = {"SE", "TPO", "TAE", "SC", "SR", "TAC"};
+
 std::set<std::string> Keys(const nlohmann::json& j) {
   std::set<std::string> k;
   for (const auto& [key, v] : j.items()) k.insert(key);
   return k;
 }
 
-TEST(LiggghtsCycleRoundTrip, EveryStageReachedWithTargetsOfBurrowsOrder) {
-  if (!burrow_test::LiggghtsAvailable())
-    GTEST_SKIP() << "liggghts or mpirun not found (Debian packages liggghts, openmpi-bin; scripts/install-deps.sh)";
-  setenv("OMP_WAIT_POLICY", "passive", 1);
-  fs::path dir = burrow_test::LiggghtsTempDir("cycle");
-  fs::create_directories(dir);
-  const fs::path cache = dir / "cache", own = dir / "burrow", deck = dir / "deck";
+// Both engines on one settled bed of scenes/liggghts_cycle.toml with `sets` (--set KEY=VALUE ...):
+// burrow's cycle in a thread of its own while LIGGGHTS runs the exported deck; both summaries read
+struct BothEngines {
+  std::filesystem::path dir, deck;
+  nlohmann::json burrow, liggghts;
+};
 
-  // burrow's settled bed (cached in the test's folder); then burrow's IP and cycle on it in a thread of
-  // their own while LIGGGHTS runs the same bed
-  const fs::path own_bed = dir / "burrow_bed";
+void RunBothEngines(const std::string& name, const std::string& sets, BothEngines& r) {
+  r.dir = burrow_test::LiggghtsTempDir(name);
+  fs::create_directories(r.dir);
+  const fs::path cache = r.dir / "cache", own = r.dir / "burrow";
+  r.deck = r.dir / "deck";
+  // burrow's settled bed (cached in the test's folder)
+  const fs::path own_bed = r.dir / "burrow_bed";
   auto b = Burrow("dem scenes/liggghts_cycle.toml --stage bed --threads 1 --no-plots --cache-dir " + cache.string() +
                   " --out " + own_bed.string() + " --json " + (own_bed / "summary.json").string());
   ASSERT_EQ(b.status, 0) << b.err;
@@ -52,33 +58,33 @@ TEST(LiggghtsCycleRoundTrip, EveryStageReachedWithTargetsOfBurrowsOrder) {
   int own_status = -1;
   std::thread own_cycle([&] {
     const std::string cmd = std::string("cd ") + BURROW_SOURCE_DIR + " && " + BURROW_CLI +
-                            " dem scenes/liggghts_cycle.toml --stage cycle --threads 1 --no-plots --cache-dir " +
+                            " dem scenes/liggghts_cycle.toml --stage cycle " + sets + " --threads 1 --no-plots --cache-dir " +
                             cache.string() + " --out " + own.string() + " --json " + (own / "summary.json").string() +
                             " > " + (own / "stdout.txt").string() + " 2> " + (own / "stderr.txt").string();
     const int raw = std::system(cmd.c_str());
     own_status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   });
-
-  auto e = Burrow("export liggghts scenes/liggghts_cycle.toml --stage cycle --bed " + bed + " --out " + deck.string());
-  const int lig = e.status == 0 ? burrow_test::RunLiggghts(deck) : -1;
+  auto e = Burrow("export liggghts scenes/liggghts_cycle.toml --stage cycle " + sets + " --bed " + bed + " --out " +
+                  r.deck.string());
+  const int lig = e.status == 0 ? burrow_test::RunLiggghts(r.deck) : -1;
   own_cycle.join();
   ASSERT_EQ(e.status, 0) << e.err;
-  ASSERT_EQ(lig, 0) << "see " << (deck / "mpirun.out") << " and log.liggghts";
+  ASSERT_EQ(lig, 0) << "see " << (r.deck / "mpirun.out") << " and log.liggghts";
   ASSERT_EQ(own_status, 0) << "see " << (own / "stderr.txt");
-  auto bj = nlohmann::json::parse(std::ifstream(own / "summary.json"));
-  ASSERT_EQ(bj["status"], "ok") << bj.dump(1);
-  auto i = Burrow("import liggghts " + deck.string() + " --json " + (deck / "summary.json").string());
-  auto lj = nlohmann::json::parse(std::ifstream(deck / "summary.json"));
-  ASSERT_EQ(i.status, 0) << i.err << "\n" << lj.dump(1);
-  EXPECT_EQ(lj["engine"], "liggghts");
-  EXPECT_EQ(lj["status"], "ok");
-  EXPECT_EQ(lj["solver"]["ranks"], 2);
-  EXPECT_EQ(lj["solver"]["particles"], bj["bed"]["particles"]);  // no grain lost
-  EXPECT_EQ(lj["cycles_completed"], 1);
+  r.burrow = nlohmann::json::parse(std::ifstream(own / "summary.json"));
+  ASSERT_EQ(r.burrow["status"], "ok") << r.burrow.dump(1);
+  auto i = Burrow("import liggghts " + r.deck.string() + " --json " + (r.deck / "summary.json").string());
+  r.liggghts = nlohmann::json::parse(std::ifstream(r.deck / "summary.json"));
+  ASSERT_EQ(i.status, 0) << i.err << "\n" << r.liggghts.dump(1);
+  EXPECT_EQ(r.liggghts["engine"], "liggghts");
+  EXPECT_EQ(r.liggghts["status"], "ok");
+  EXPECT_EQ(r.liggghts["solver"]["ranks"], 2);
+  EXPECT_EQ(r.liggghts["cycles_completed"], 1);
+}
 
-  // every stage, in order, ended on one of the study's criteria with a positive work; the stage
-  // records have burrow's keys
-  const char* names[] = {"SE", "TPO", "TAE", "SC", "SR", "TAC"};
+// every stage, in order, ended on one of the study's criteria with a positive work; the stage
+// records have burrow's keys
+void ExpectSixStagesOnCriteria(const nlohmann::json& lj, const nlohmann::json& bj) {
   ASSERT_EQ(lj["stages"].size(), 6u) << lj["stages"].dump(1);
   ASSERT_EQ(bj["stages"].size(), 6u);
   for (int k = 0; k < 6; ++k) {
@@ -94,6 +100,19 @@ TEST(LiggghtsCycleRoundTrip, EveryStageReachedWithTargetsOfBurrowsOrder) {
     EXPECT_EQ(Keys(s), Keys(bj["stages"][k]));
   }
   EXPECT_EQ(Keys(lj["work"]), Keys(bj["work"]));
+}
+
+TEST(LiggghtsCycleRoundTrip, EveryStageReachedWithTargetsOfBurrowsOrder) {
+  if (!burrow_test::LiggghtsAvailable())
+    GTEST_SKIP() << "liggghts or mpirun not found (Debian packages liggghts, openmpi-bin; scripts/install-deps.sh)";
+  setenv("OMP_WAIT_POLICY", "passive", 1);
+  BothEngines both;
+  ASSERT_NO_FATAL_FAILURE(RunBothEngines("cycle", "", both));
+  const fs::path dir = both.dir;
+  const nlohmann::json &bj = both.burrow, &lj = both.liggghts;
+  EXPECT_EQ(lj["solver"]["particles"], bj["bed"]["particles"]);  // no grain lost
+
+  ExpectSixStagesOnCriteria(lj, bj);
   // the contracting walls leave the grains within a few steps: W_SC and W_TAC below 1 % of the
   // cycle's work in both engines (LIGGGHTS' chunk means are exactly 0 once the grains are off the staves)
   for (const auto* j : {&lj, &bj})
@@ -150,6 +169,83 @@ TEST(LiggghtsCycleRoundTrip, EveryStageReachedWithTargetsOfBurrowsOrder) {
   EXPECT_GT(Wl / Wb, 0.5);
   EXPECT_LT(Wl / Wb, 2.0);
   fs::remove_all(dir);
+}
+
+// The DEM reference's installation and oscillation on the same bed: the probe wished in place (each
+// engine deletes the grains that overlap it and settles the bed around it) and the cone tilting about
+// its base at 0.5 m/s, TPO ending after 0.288 mm (cycle.advance_max 0.024): in the deck after three
+// 1.99 ms chunks (the last lands on the limit), where the schedule puts the point 0.98 mm off the
+// axis (a turn of 5.4 degrees; C3 needs a completed 8 ms period). Both engines
+// delete the same grains (the same test: a grain's distance to a part's solid below its radius); the
+// cone's mesh in LIGGGHTS ends where the oscillation's schedule puts its point after TPO's duration,
+// turned about its base as the probe went down (rotate/variable superposed on the linear move); every
+// stage ends on the same criterion as burrow's; the targets and the work within the bands of the
+// round trip above (the beds, settled by each engine around the probe, are no longer the same).
+TEST(LiggghtsCycleRoundTrip, WishedInPlaceWithTheTiltingCone) {
+  if (!burrow_test::LiggghtsAvailable())
+    GTEST_SKIP() << "liggghts or mpirun not found (Debian packages liggghts, openmpi-bin; scripts/install-deps.sh)";
+  setenv("OMP_WAIT_POLICY", "passive", 1);
+  const double v = 0.5;  // [m/s] cycle.oscillation_velocity
+  BothEngines both;
+  ASSERT_NO_FATAL_FAILURE(RunBothEngines(
+      "cycle_wip", "--set ip.install=wished_in_place --set probe.cone_motion=tilt --set cycle.oscillation_velocity=0.5 "
+                   "--set cycle.advance_max=0.024",
+      both));
+  const nlohmann::json &bj = both.burrow, &lj = both.liggghts;
+  ASSERT_TRUE(lj.contains("install")) << lj.dump(1);
+  EXPECT_EQ(lj["install"]["method"], "wished_in_place");
+  EXPECT_GT(lj["install"]["removed_grains"].get<int>(), 0);
+  EXPECT_EQ(lj["install"]["removed_grains"], bj["install"]["removed_grains"]);
+  EXPECT_TRUE(lj["install"]["settled"].get<bool>());
+  // no grain lost: the bed's grains less the deleted ones
+  EXPECT_EQ(lj["solver"]["particles"].get<int>() + lj["install"]["removed_grains"].get<int>(),
+            bj["bed"]["particles"].get<int>());
+  ExpectSixStagesOnCriteria(lj, bj);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(lj["stages"][k]["end"], bj["stages"][k]["end"]) << k;
+
+  // the cone's point: the schedule's offset after TPO's duration (2 ms left, 4 ms right, 2 ms back at
+  // v), h_cone below the turned base; to within the step at which each switch of the velocity falls
+  const nlohmann::json& tpo = lj["stages"][1];
+  const double T = tpo["t_end"].get<double>() - tpo["t_start"].get<double>(), P = 0.008;
+  const double tau = T - P * std::floor(T / P);
+  const double x = tau < 0.002 ? -v * tau : tau < 0.006 ? v * (tau - 0.004) : v * (0.002 - (tau - 0.006));
+  std::array<double, 3> point{0.0, 0.0, 1e9};
+  int files = 0;
+  for (const auto& f : fs::directory_iterator(both.deck))
+    if (f.path().filename().string().rfind("cone_end", 0) == 0) {
+      ++files;
+      std::ifstream in(f.path());
+      for (std::string w; in >> w;)
+        if (w == "vertex") {
+          std::array<double, 3> p;
+          in >> p[0] >> p[1] >> p[2];
+          if (p[2] < point[2]) point = p;
+        }
+    }
+  ASSERT_EQ(files, 1) << "the deck writes the cone's mesh once, at the cycle's end";
+  const double dt = nlohmann::json::parse(std::ifstream(both.deck / "deck.json"))["dt"];
+  const double h = 0.006 / std::tan(30.0 * M_PI / 180.0);  // the 60-degree cone of radius 6 mm
+  std::printf("cone point after TPO (%.4g s): x %.4g m in LIGGGHTS' mesh, %.4g m by the schedule\n", T, point[0], x);
+  EXPECT_GT(std::abs(x), 0.9e-3);  // the cone is turned
+  EXPECT_NEAR(point[0], x, 4.0 * v * dt);
+  const double surface = lj["ip"]["surface_height"], tip = tpo["tip_advance"];
+  const double tilt = std::asin(x / h);
+  EXPECT_NEAR(point[2], surface - 0.035 - tip + h * (1.0 - std::cos(tilt)), 4.0 * v * dt);
+  // the round trip's bands on the same bed, here on each engine's own settled bed around the probe
+  auto ratio = [&](const char* key) { return lj[key].get<double>() / bj[key].get<double>(); };
+  for (const char* k : {"F_S_r_peak", "F_S_r_target", "F_Tcyl_r_target"})
+    std::printf("  %-16s [N]  %.4g | %.4g | %.3f\n", k, bj[k].get<double>(), lj[k].get<double>(), ratio(k));
+  const double Wb = bj["work"]["W_tot"], Wl = lj["work"]["W_tot"];
+  std::printf("  W_tot            [J]  %.4g | %.4g | %.3f\n", Wb, Wl, Wl / Wb);
+  for (const char* k : {"F_S_r_peak", "F_S_r_target"}) {
+    EXPECT_GT(ratio(k), 0.5) << k;
+    EXPECT_LT(ratio(k), 2.0) << k;
+  }
+  EXPECT_GT(ratio("F_Tcyl_r_target"), 1.0 / 3.0);
+  EXPECT_LT(ratio("F_Tcyl_r_target"), 3.0);
+  EXPECT_GT(Wl / Wb, 0.5);
+  EXPECT_LT(Wl / Wb, 2.0);
+  fs::remove_all(both.dir);
 }
 
 }  // namespace

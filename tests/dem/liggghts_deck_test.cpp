@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <regex>
@@ -162,6 +163,55 @@ const char* kCycleScene =
     "[cycle]\nincrements = 3\ntarget_fraction = 0.7\nadvance_max = 0.25\nsettle_velocity = 0.004\n"
     "oscillation_velocity = 0.05\noscillation_left = 0.002\noscillation_right = 0.004\noscillation_back = 0.002\n";
 
+// LIGGGHTS 3.8's variable rule: no variable named by a fix or defined before the fixes' variables is
+// redefined before the last fix that names a variable (the $(...) of a fix line are evaluated once)
+void ExpectVariableOrder(const std::string& d) {
+  std::istringstream in(d);
+  std::string line;
+  std::map<std::string, int> defined;  // name -> line of its first definition
+  std::set<std::string> named;         // variables named by fixes
+  int n = 0, first_redefinition = -1;
+  std::vector<std::pair<int, std::string>> fix_refs;
+  const std::regex ref("v_([A-Za-z0-9_]+)");
+  while (std::getline(in, line)) {
+    ++n;
+    std::istringstream w(line);
+    std::string cmd, name;
+    w >> cmd >> name;
+    if (cmd == "variable") {
+      if (defined.count(name) && first_redefinition < 0) first_redefinition = n;
+      defined.emplace(name, n);
+    } else if (cmd == "fix") {
+      const std::string named_once = std::regex_replace(line, std::regex("\\$\\([^)]*\\)"), "");
+      for (std::sregex_iterator it(named_once.begin(), named_once.end(), ref), end; it != end; ++it)
+        fix_refs.push_back({n, (*it)[1]});
+    }
+  }
+  ASSERT_GT(first_redefinition, 0);
+  ASSERT_FALSE(fix_refs.empty());
+  for (const auto& [at, name] : fix_refs) {
+    if (name == "out_every") continue;  // an index variable: never redefined
+    ASSERT_TRUE(defined.count(name)) << name << " (line " << at << ") is never defined";
+    EXPECT_LT(defined[name], first_redefinition) << name << " is defined after the first redefinition";
+  }
+  // defined-before-the-first-redefinition variables are never redefined
+  std::istringstream again(d);
+  std::set<std::string> early;
+  for (const auto& [name, at] : defined)
+    if (at < first_redefinition) early.insert(name);
+  std::map<std::string, int> times;
+  n = 0;
+  while (std::getline(again, line)) {
+    std::istringstream w(line);
+    std::string cmd, name;
+    w >> cmd >> name;
+    if (cmd == "variable" && ++times[name] > 1 && early.count(name)) {
+      // the state variables are defined (with 0) before the first redefinition too: a fix must not name them
+      for (const auto& [at, ref_name] : fix_refs) EXPECT_NE(ref_name, name) << "a fix names redefined " << name;
+    }
+  }
+}
+
 // The cycle deck: the staves, the stage machine's six stages with their criteria, the numbers of
 // cycle_rules.h for this scene, and LIGGGHTS 3.8's variable rule (every variable a fix names is
 // defined before the first variable the deck redefines).
@@ -219,51 +269,7 @@ TEST(LiggghtsCycleDeck, StagesCriteriaRulesAndVariableOrder) {
   // the peak test stops at dem.peak_expansion
   EXPECT_NE(d.find("$(v_u_S>=" + FormatValue(0.1 * dims.shaft_radius) + "*(1-1e-9))"), std::string::npos);
 
-  // the variable rule: no variable named by a fix or defined before the fixes' variables is redefined
-  // before the last fix that names a variable
-  std::istringstream in(d);
-  std::string line;
-  std::map<std::string, int> defined;  // name -> line of its first definition
-  std::set<std::string> named;         // variables named by fixes
-  int n = 0, first_redefinition = -1;
-  std::vector<std::pair<int, std::string>> fix_refs;
-  const std::regex ref("v_([A-Za-z0-9_]+)");
-  while (std::getline(in, line)) {
-    ++n;
-    std::istringstream w(line);
-    std::string cmd, name;
-    w >> cmd >> name;
-    if (cmd == "variable") {
-      if (defined.count(name) && first_redefinition < 0) first_redefinition = n;
-      defined.emplace(name, n);
-    } else if (cmd == "fix" && line.find("$(") == std::string::npos) {
-      for (std::sregex_iterator it(line.begin(), line.end(), ref), end; it != end; ++it)
-        fix_refs.push_back({n, (*it)[1]});
-    }
-  }
-  ASSERT_GT(first_redefinition, 0);
-  ASSERT_FALSE(fix_refs.empty());
-  for (const auto& [at, name] : fix_refs) {
-    if (name == "out_every") continue;  // an index variable: never redefined
-    ASSERT_TRUE(defined.count(name)) << name << " (line " << at << ") is never defined";
-    EXPECT_LT(defined[name], first_redefinition) << name << " is defined after the first redefinition";
-  }
-  // defined-before-the-first-redefinition variables are never redefined
-  std::istringstream again(d);
-  std::set<std::string> early;
-  for (const auto& [name, at] : defined)
-    if (at < first_redefinition) early.insert(name);
-  std::map<std::string, int> times;
-  n = 0;
-  while (std::getline(again, line)) {
-    std::istringstream w(line);
-    std::string cmd, name;
-    w >> cmd >> name;
-    if (cmd == "variable" && ++times[name] > 1 && early.count(name)) {
-      // the state variables are defined (with 0) before the first redefinition too: a fix must not name them
-      for (const auto& [at, ref_name] : fix_refs) EXPECT_NE(ref_name, name) << "a fix names redefined " << name;
-    }
-  }
+  ExpectVariableOrder(d);
 }
 
 TEST(LiggghtsCycleDeck, CyclesTheDeckCannotRunAreRefused) {
@@ -281,15 +287,73 @@ TEST(LiggghtsCycleDeck, CyclesTheDeckCannotRunAreRefused) {
     }
   };
   Scene sc = L.scene;
-  sc.ip.install = "wished_in_place";
-  refused(sc, 8, "ip.install = wished_in_place: the LIGGGHTS cycle deck installs the probe by the initial penetration only (allowed: ip)");
-  sc = L.scene;
-  sc.probe.cone_motion = "tilt";
-  refused(sc, 8, "probe.cone_motion = tilt");
+  sc.ip.install = "drilled";
+  refused(sc, 8, "ip.install = drilled: the LIGGGHTS cycle deck installs the probe by the initial penetration or "
+                 "wishes it in place (allowed: ip, wished_in_place)");
   sc = L.scene;
   sc.cycle.cycles = 2;
   refused(sc, 8, "cycle.cycles = 2");
   refused(L.scene, 3, "--staves = 3: must be in [4, 64]");
+}
+
+// The cycle deck with the probe wished in place and the cone tilting (the DEM reference's scene): no
+// IP and no forces.txt; the cone point placed ip.depth below the surface; the grains overlapping each
+// part (and the ball) deleted and the bed settled on burrow's test; the cone's mesh joined to its
+// ball and turned about its base by rotate/variable superposed on its linear move.
+TEST(LiggghtsCycleDeck, WishedInPlaceWithTheTiltingCone) {
+  LoadedScene L = LoadSceneFromString(kCycleScene, "test");
+  Scene sc = L.scene;
+  sc.ip.install = "wished_in_place";
+  sc.probe.cone_motion = "tilt";
+  const BedSetup setup = MakeBedSetup(sc);
+  LiggghtsExportOptions o;
+  o.stage = "cycle";
+  o.staves = 6;
+  const LiggghtsDeck deck = MakeLiggghtsDeck(sc, setup, o);
+  const std::string& d = deck.files.front().text;
+  EXPECT_TRUE(deck.wished_in_place);
+  EXPECT_EQ(deck.ip_steps, 0);
+  EXPECT_EQ(deck.wip_settle_max_steps, sc.dem.settle_max_steps);
+  EXPECT_EQ(d.find("forces.txt"), std::string::npos);
+  EXPECT_EQ(d.find("variable ip_steps index"), std::string::npos);
+  EXPECT_EQ(d.find("ip starts"), std::string::npos);
+  EXPECT_NE(d.find("variable z_start equal ${surface}-" + FormatValue(sc.ip.depth) + "\n"), std::string::npos);
+  for (const char* part : {"shaft", "tip", "neck", "cone", "ball"})
+    EXPECT_NE(d.find(std::string("variable wip_") + part + " atom"), std::string::npos) << part;
+  EXPECT_NE(d.find("group wip_gone variable wip_gone\ndelete_atoms group wip_gone compress yes\n"), std::string::npos);
+  EXPECT_NE(d.find("${wip_ke_ratio} < " + FormatValue(sc.dem.settle_ke_ratio) + "\""), std::string::npos);
+  EXPECT_NE(d.find("$(step-v_wip_step0) >= " + std::to_string(sc.dem.settle_max_steps) + "\""), std::string::npos);
+  // the cycle follows the settling
+  EXPECT_LT(d.find("print \"burrow: wished in place settled"), d.find("label PK_loop"));
+  // the tilt: no lateral translation; the turn after the linear move, about the base's centre
+  const ProbeDimensions dims = DimensionsOf(sc.probe);
+  const double h = ConeHeight(dims);
+  EXPECT_NE(d.find("variable vx_cone equal 0\n"), std::string::npos);
+  const size_t move = d.find("fix move_cone all move/mesh mesh cone linear/variable v_vx_cone v_zero v_vz_T\n");
+  const size_t turn = d.find("fix tilt_cone all move/mesh mesh cone rotate/variable origin 0 0 $(v_z_start+" +
+                             FormatValue(h) + ") axis 0 -1 0 omega v_om_cone\n");
+  ASSERT_NE(move, std::string::npos);
+  ASSERT_NE(turn, std::string::npos);
+  EXPECT_LT(move, turn);
+  EXPECT_NE(d.find("variable om_cone equal v_vx_point/(" + FormatValue(h) + "*sqrt(1-(v_x_point/" + FormatValue(h) +
+                   ")^2))"),
+            std::string::npos);
+  EXPECT_NE(d.find("print \"burrow: cone point offset at the end of TPO $(v_x_point) m\""), std::string::npos);
+  EXPECT_NE(d.find("dump cone_end all mesh/stl 1 cone_end*.stl cone"), std::string::npos);
+  // the cone's mesh reaches the ball's top, R_c above the base
+  double z_top = -1.0;
+  for (const auto& f : deck.files)
+    if (f.path == "meshes/cone.stl") {
+      std::istringstream in(f.text);
+      for (std::string w; in >> w;)
+        if (w == "vertex") {
+          double x, y, z;
+          in >> x >> y >> z;
+          z_top = std::max(z_top, z);
+        }
+    }
+  EXPECT_NEAR(z_top, h + dims.cone_radius, 1e-9);
+  ExpectVariableOrder(d);
 }
 
 }  // namespace

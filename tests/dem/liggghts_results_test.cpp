@@ -5,6 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <unistd.h>
+
 #include "common/cycle_rules.h"
 #include "common/error.h"
 
@@ -135,6 +141,57 @@ TEST(LiggghtsResults, CycleStagesAndTargetsFromTheLog) {
   EXPECT_THROW(LiggghtsCycleFromNotes(notes, cy, 0.005, 0.004, 0.275), InputError);
   notes.back() = "stage XX end C8 t 1";
   EXPECT_THROW(LiggghtsCycleFromNotes(notes, cy, 0.005, 0.004, 0.275), InputError);
+}
+
+// A cycle with the probe wished in place is read without forces.txt: the installation from the deck's
+// notes (the deleted grains are not counted as lost), no Q_S,max, the IP's depth from the surface and
+// the cone point; a settling that did not finish makes the run not_settled.
+TEST(LiggghtsResults, WishedInPlaceCycleIsReadWithoutAnIp) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("burrow_lig_wip_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  nlohmann::json m = {{"format", "burrow liggghts deck"}, {"version", 1}, {"stage", "cycle"}, {"particles", 3344},
+                      {"gravity", {{"g", 9.81}, {"N", 1.0}}}, {"bed", "burrow"}, {"dt", 4.5e-6},
+                      {"cycle", {{"target_fraction", 0.8}, {"shaft_radius", 0.00625}, {"cone_radius", 0.006},
+                                 {"soil_friction", 0.275}, {"staves", 6}, {"chunk_steps", 440},
+                                 {"ip_install", "wished_in_place"}}}};
+  std::ofstream(dir / "deck.json") << m.dump();
+  auto stage = [](const char* name, const char* end, double t, double tip, double shaft) {
+    return std::string("burrow: stage ") + name + " end " + end + " step 1 t " + std::to_string(t) +
+           " u_S 0 u_T 0 F_S_r 1 F_Tcyl_r 1 Q_T 0.1 Q_S 0.1 tip_advance " + std::to_string(tip) + " shaft_advance " +
+           std::to_string(shaft) + " W_tot 0.001 W_SE 0.001 W_TP 0 W_TO 0 W_TAE 0 W_SC 0 W_SR 0 W_TAC 0\n";
+  };
+  auto log = [&](const std::string& settling) {
+    return "burrow: wished in place at step 0: surface 0.072 m, cone point 0.037 m\n"
+           "burrow: wished in place: removed 191 of 3344 grains\n" + settling +
+           "burrow: targets F_S_r_peak 1 F_S_r_target 0.8 Q_S_max 0\n" + stage("SE", "C1", 0.01, 0, 0) +
+           stage("TPO", "C4", 0.02, 0.00036, 0) + "burrow: tip target F_Tcyl_r_target 0.12 Q_T_end 0.034 Q_S_max 0\n" +
+           stage("TAE", "C5", 0.03, 0.00036, 0) + stage("SC", "C7", 0.04, 0.00036, 0) +
+           stage("SR", "C8", 0.05, 0.00036, 0.00036) + stage("TAC", "C10", 0.06, 0.00036, 0.00036) +
+           "burrow: cycle done at step 9\nLoop time of 1.5 on 2 procs for 36960 steps with 3153 atoms\n";
+  };
+  std::ofstream(dir / "log.liggghts") << log("burrow: wished in place settled after 14000 steps: E_kin ratio 1.3e-06\n");
+  LiggghtsImport r = ImportLiggghtsRun(dir.string(), "");
+  EXPECT_EQ(r.status, RunStatus::Ok) << r.message;
+  EXPECT_EQ(r.summary["install"]["method"], "wished_in_place");
+  EXPECT_EQ(r.summary["install"]["removed_grains"], 191);
+  EXPECT_EQ(r.summary["install"]["settle_steps"], 14000);
+  EXPECT_TRUE(r.summary["install"]["settled"].get<bool>());
+  EXPECT_NEAR(r.summary["ip"]["depth"].get<double>(), 0.035, 1e-12);
+  EXPECT_EQ(r.summary["ip"]["Q_S_max"], 0.0);
+  EXPECT_NEAR(r.summary["depth_reached"].get<double>(), 0.035 + 0.00036, 1e-12);
+  EXPECT_TRUE(r.ip_csv.empty());
+  // 191 more grains missing are lost
+  std::string lost = log("burrow: wished in place settled after 14000 steps: E_kin ratio 1.3e-06\n");
+  lost.replace(lost.find("3153 atoms"), 4, "2962");
+  std::ofstream(dir / "log.liggghts") << lost;
+  EXPECT_EQ(ImportLiggghtsRun(dir.string(), "").status, RunStatus::ParticlesLost);
+  std::ofstream(dir / "log.liggghts")
+      << log("burrow: wished in place not settled: E_kin ratio 0.01 after 2000000 steps\n");
+  r = ImportLiggghtsRun(dir.string(), "");
+  EXPECT_EQ(r.status, RunStatus::NotSettled);
+  EXPECT_FALSE(r.summary["install"]["settled"].get<bool>());
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
+#include <string>
 #include <tuple>
 
 #include "common/error.h"
@@ -32,29 +34,71 @@ double InscribedVolume(const ProbePart& part, int n) {
   return k * part.rho_max * part.rho_max * (part.z_max - part.z_min);
 }
 
+// closed and consistently oriented: every directed edge is matched by its reverse once
+void ExpectClosedAndOriented(const std::vector<Triangle>& mesh, const std::string& what) {
+  std::map<std::tuple<long, long, long, long, long, long>, int> edges;
+  auto key = [](const std::array<double, 3>& p, const std::array<double, 3>& q) {
+    auto r = [](double v) { return std::lround(v * 1e9); };
+    return std::make_tuple(r(p[0]), r(p[1]), r(p[2]), r(q[0]), r(q[1]), r(q[2]));
+  };
+  for (const auto& t : mesh) {
+    ++edges[key(t.a, t.b)], ++edges[key(t.b, t.c)], ++edges[key(t.c, t.a)];
+    EXPECT_NEAR(std::hypot(t.normal[0], t.normal[1], t.normal[2]), 1.0, 1e-12);
+  }
+  for (const auto& [e, count] : edges) {
+    EXPECT_EQ(count, 1) << what;
+    auto rev = std::make_tuple(std::get<3>(e), std::get<4>(e), std::get<5>(e), std::get<0>(e), std::get<1>(e),
+                               std::get<2>(e));
+    EXPECT_EQ(edges.count(rev), 1u) << what << ": open edge";
+  }
+}
+
 TEST(PartMesh, ClosedOutwardAndExactVolume) {
   for (const auto& part : StudyParts()) {
     for (int n : {3, 16, 96}) {
       auto mesh = MeshPart(part, n);
       EXPECT_NEAR(MeshVolume(mesh), InscribedVolume(part, n), 1e-12 * InscribedVolume(part, 3))
           << ProbePartName(part.kind) << " n " << n;
-      // closed and consistently oriented: every directed edge is matched by its reverse once
-      std::map<std::tuple<long, long, long, long, long, long>, int> edges;
-      auto key = [](const std::array<double, 3>& p, const std::array<double, 3>& q) {
-        auto r = [](double v) { return std::lround(v * 1e9); };
-        return std::make_tuple(r(p[0]), r(p[1]), r(p[2]), r(q[0]), r(q[1]), r(q[2]));
-      };
-      for (const auto& t : mesh) {
-        ++edges[key(t.a, t.b)], ++edges[key(t.b, t.c)], ++edges[key(t.c, t.a)];
-        EXPECT_NEAR(std::hypot(t.normal[0], t.normal[1], t.normal[2]), 1.0, 1e-12);
-      }
-      for (const auto& [e, count] : edges) {
-        EXPECT_EQ(count, 1);
-        auto rev = std::make_tuple(std::get<3>(e), std::get<4>(e), std::get<5>(e), std::get<0>(e), std::get<1>(e),
-                                   std::get<2>(e));
-        EXPECT_EQ(edges.count(rev), 1u) << ProbePartName(part.kind) << ": open edge";
-      }
+      ExpectClosedAndOriented(mesh, std::string(ProbePartName(part.kind)) + " n " + std::to_string(n));
     }
+  }
+}
+
+// The tilting cone's mesh is the union of the cone and its ball (the joint of the cone's radius about
+// the centre of its base), as the contact sees it: closed, outward, its vertices on the surface the
+// contact finds, and its volume that of the union, integrated here over the height from the two
+// radii, max(cone, ball) (the inscribed mesh a little below it).
+TEST(PartMesh, TiltingConeIsTheUnionOfItsConeAndItsBall) {
+  for (double angle : {60.0, 100.0}) {  // the flank leaves the ball; a blunt cone inside its ball
+    ProbeDimensions d;
+    d.cone_tilts = true;
+    d.cone_angle = angle;
+    const double h = ConeHeight(d), Rc = d.cone_radius;
+    ProbePose p;
+    p.z_cone_point = 0.2;
+    p.z_shaft_bottom = 0.2 + h + d.tip_length + d.neck_length;
+    const ProbePart cone = MakeProbeParts(d, p, {}).back();
+    ASSERT_TRUE(cone.tilted && cone.ball_radius == Rc);
+    const auto mesh = MeshPart(cone, 96);
+    ExpectClosedAndOriented(mesh, "tilting cone " + std::to_string(angle));
+    for (const auto& t : mesh)
+      for (const auto& v : {t.a, t.b, t.c}) {
+        PartContact c;
+        ASSERT_TRUE(SpherePartContact(cone, v[0], v[1], v[2], 1e-6, c));
+        EXPECT_NEAR(c.delta, 1e-6, 1e-10) << "cone angle " << angle;
+      }
+    const double zb = p.z_cone_point + h;
+    double V = 0.0;
+    const int steps = 200000;
+    for (int k = 0; k < steps; ++k) {
+      const double z = p.z_cone_point - Rc + (2.0 * Rc + h) * (k + 0.5) / steps;
+      const double cone_r = z >= p.z_cone_point && z <= zb ? Rc * (z - p.z_cone_point) / h : 0.0;
+      const double ball_r = std::sqrt(std::max(0.0, Rc * Rc - (z - zb) * (z - zb)));
+      const double r = std::max(cone_r, ball_r);
+      V += kPi * r * r * (2.0 * Rc + h) / steps;
+    }
+    EXPECT_LT(MeshVolume(mesh), V);
+    EXPECT_GT(MeshVolume(mesh), 0.997 * V) << "cone angle " << angle;
   }
 }
 
