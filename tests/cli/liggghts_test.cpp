@@ -64,8 +64,8 @@ TEST(LiggghtsCli, BadInputIsOneLineExit2AndNoOutput) {
   fs::remove_all(dir);
 }
 
-// The cycle deck's input: a cycle it cannot run, bad staves or output interval: one line naming the
-// key, the value and what is allowed; exit 2; no folder.
+// The cycle deck's input: a cycle it cannot run, a bad oscillation, bad staves or output interval:
+// one line naming the key, the value and what is allowed; exit 2; no folder.
 TEST(LiggghtsCli, CycleDeckBadInputIsOneLineExit2AndNoOutput) {
   fs::path dir = LiggghtsTempDir("cycle_bad");
   fs::create_directories(dir);
@@ -74,11 +74,7 @@ TEST(LiggghtsCli, CycleDeckBadInputIsOneLineExit2AndNoOutput) {
     std::string args, expect;
   };
   for (const Case& c : std::vector<Case>{
-           {"--set ip.install=wished_in_place",
-            "ip.install = wished_in_place: the LIGGGHTS cycle deck installs the probe by the initial penetration only "
-            "(allowed: ip)"},
-           {"--set probe.cone_motion=tilt", "probe.cone_motion = tilt: the LIGGGHTS cycle deck oscillates the cone by "
-                                            "translation only (allowed: translate)"},
+           {"--set probe.cone_motion=wobble", "probe.cone_motion = \"wobble\" (--set): must be one of translate, tilt"},
            {"--set cycle.cycles=3", "cycle.cycles = 3: the LIGGGHTS cycle deck runs one cycle (allowed: 1)"},
            {"--staves 2", "--staves = 2: must be in [4, 64]"},
            {"--output-every 12", "--output-every = 12 steps: with --stage cycle must be a multiple of 5"},
