@@ -44,8 +44,6 @@ std::string Pick(const std::string& cond, const std::string& a, const std::strin
   return "(" + cond + ")*(" + a + ")+(1-(" + cond + "))*(" + b + ")";
 }
 
-}  // namespace
-
 // The initial penetration (ip.install = "ip"): forces.txt as the IP deck writes it, one run while the
 // shaft is above the grains, then runs of kIpWindowsPerRun forces.txt windows, Q_S,max the largest
 // shaft window mean at their ends.
@@ -130,6 +128,7 @@ void WishedInPlaceText(std::ostringstream& d, const Scene& sc, const ProbeDimens
   d << "variable wip_gone atom \"" << parts << "\"\n"
     << "# the count in thermo makes the radii current for the group's evaluation\n"
     << "compute wip_count all reduce sum v_wip_gone\nthermo_style custom step atoms c_wip_count\n"
+    << "thermo_modify lost warn norm no\n"
     << "run 0 post no\nvariable wip_before equal $(count(all))\n"
     << "group wip_gone variable wip_gone\ndelete_atoms group wip_gone compress yes\n"
     << "print \"burrow: wished in place: removed $(v_wip_before-count(all)) of ${wip_before} grains\"\n";
@@ -150,9 +149,10 @@ void WishedInPlaceText(std::ostringstream& d, const Scene& sc, const ProbeDimens
        "$(step-v_wip_step0) steps\"\njump SELF wip_end\n"
     << "label wip_settled\nprint \"burrow: wished in place settled after $(step-v_wip_step0) steps: E_kin ratio "
        "${wip_ke_ratio}\"\n"
-    << "label wip_end\nthermo_style custom step atoms ke\nthermo_modify lost warn norm no\nthermo 1000\n"
-    << "print \"burrow: ip Q_S_max ${QSmax}\"\n";
+    << "label wip_end\nthermo_style custom step atoms ke\nthermo_modify lost warn norm no\nthermo 1000\n";
 }
+
+}  // namespace
 
 void ValidateLiggghtsCycle(const Scene& sc, int staves) {
   if (sc.ip.install != "ip" && sc.ip.install != "wished_in_place")
@@ -257,7 +257,7 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
         out.files.push_back({"meshes/" + name + ".stl", StlText(MeshPart(part, in.mesh_segments), name)});
       }
   }
-  d << "\n# ---- the closed probe for the " << (wip ? "settling around it" : "IP")
+  d << "\n# ---- the closed probe for the " << (wip ? "settling around it (wished in place)" : "IP")
     << ": shaft, neck, tip anchor and cone as solid meshes; type 3 = probe material\n";
   for (const char* m : {"shaft", "neck", "tip", "cone"})
     d << "fix " << m << " all mesh/surface/stress file meshes/" << m << ".stl type 3 move 0 0 ${z_start}\n";
@@ -359,12 +359,10 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
   if (tilts)  // superposed on the linear move: the origin (the base's centre) moves with it
     d << "fix tilt_cone all move/mesh mesh cone rotate/variable origin 0 0 $(v_z_start+" << N(h_cone)
       << ") axis 0 -1 0 omega v_om_cone\n";
-  if (wip) {
-    d << "thermo_style custom step atoms ke\nthermo_modify lost warn norm no\nthermo 1000\n";
+  if (wip)
     WishedInPlaceText(d, sc, dims, in);
-  } else {
+  else
     IpText(d, sc, dims, in);
-  }
   // the anchors as staves where the solid anchors stopped (the grains' tangential history with the
   // probe restarts: the wall fix is made again)
   d << "\n# ---- the anchors as " << S << " staves each (closed wedges of 2 pi / " << S

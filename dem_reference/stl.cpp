@@ -25,10 +25,6 @@ void Add(std::vector<Triangle>& mesh, const Vec& a, const Vec& b, const Vec& c) 
   mesh.push_back(Triangle{a, b, c, {n[0] / len, n[1] / len, n[2] / len}});
 }
 
-}  // namespace
-
-namespace {
-
 // The half-profile of a part in (rho, z), counter-clockwise: its profile's vertices, or for a part
 // with a ball (the tilting cone) the outline of the union of its profile solid and the ball, as
 // SpherePartContact sees it: from the cone's point up its flank to where the flank enters the ball,
