@@ -950,14 +950,17 @@ nlohmann::json ElementTestJson(const ElementTestSetup& s, const ElementTestResul
                    {"core_mismatch", m.core_mismatch},
                    {"kinetic_ratio", m.kinetic_ratio},
                    {"unbalanced_force", m.unbalanced_force}};
-  if (r.status != RunStatus::Ok) return j;
-  if (s.test == ElementTest::kTriaxial) {
+  // the small-strain probes at the isotropic state stand when the shear after them fails (a jam)
+  if (s.test == ElementTest::kTriaxial && r.small.G > 0.0) {
     const SmallStrain& ss = r.small;
     j["small_strain"] = {{"amplitude", ss.amplitude}, {"G0", ss.G},         {"K", ss.K},
                          {"G0_loading", ss.G_load},  {"K_loading", ss.K_load}, {"poisson", ss.poisson},
                          {"young", ss.young},         {"G_affine", ss.G_emt}, {"K_affine", ss.K_emt},
                          {"G0_over_affine", ss.G / ss.G_emt}, {"K_over_affine", ss.K / ss.K_emt},
                          {"ramp_time", ss.ramp_time}};
+  }
+  if (r.status != RunStatus::Ok) return j;
+  if (s.test == ElementTest::kTriaxial) {
     const TriaxialResult& t = r.triaxial;
     j["triaxial"] = {{"phi_peak_deg", t.phi_peak * deg},
                      {"eps_peak", t.eps_peak},

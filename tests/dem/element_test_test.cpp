@@ -106,4 +106,23 @@ TEST(ElementTest, BadInputNamesTheField) {
   }
 }
 
+// A triaxial test that fails in the shear (a column of grains jamming the sample at low pressure)
+// keeps its small-strain moduli, measured before it at the isotropic state; one that failed before
+// the probes has none, and neither has a triaxial result.
+TEST(ElementTest, AFailedShearKeepsTheSmallStrainModuli) {
+  const ElementTestSetup setup = MakeElementTestSetup(SoilScene({}), ElementTest::kTriaxial);
+  ElementTestResult r;
+  r.status = RunStatus::DemFailure;
+  r.message = "triaxial: a column of grains jammed the sample";
+  r.small.G = 5.8e7, r.small.K = 4.6e7, r.small.poisson = 0.05, r.small.G_emt = 7e7, r.small.K_emt = 5e7;
+  nlohmann::json j = ElementTestJson(setup, r);
+  EXPECT_EQ(j["status"], "dem_failure");
+  ASSERT_TRUE(j.contains("small_strain")) << j.dump(1);
+  EXPECT_DOUBLE_EQ(j["small_strain"]["G0"].get<double>(), 5.8e7);
+  EXPECT_FALSE(j.contains("triaxial"));
+  r.small = SmallStrain{};
+  j = ElementTestJson(setup, r);
+  EXPECT_FALSE(j.contains("small_strain"));
+}
+
 }  // namespace
