@@ -102,6 +102,36 @@ void ExpectSixStagesOnCriteria(const nlohmann::json& lj, const nlohmann::json& b
   EXPECT_EQ(Keys(lj["work"]), Keys(bj["work"]));
 }
 
+// The engines' forces and work on one bed: printed, and within the round trip's bands. The engines
+// share the grains but not the anchors (six rigid staves with gaps against burrow's exact expanding
+// cylinder), the force control (a sampled servo against burrow's wall dynamics), the peak test (in
+// place and back against a copy of the state), and LIGGGHTS restarts the probe contacts' tangential
+// history when the staves replace the solid anchors. The IP alone differed by 5-10 % in the work and
+// up to 25 % in half-depth means of Q_T (docs/liggghts.md, the IP round trip), and the anchors'
+// forces come from a few grains each: the band is a factor 2 on the forces that set the cycle
+// (F_S,r,peak, and through it F_S,r,target) and on the total work. A factor-2 error in a stiffness,
+// friction or radius (a diameter read as a radius) falls outside it. F_Tcyl,r,target within a
+// factor 3: it carries Q_T's mean over TPO (PeriodMean), where on the round trip's packing
+// LIGGGHTS' tip meets 0.31 N on average against burrow's 0.86 N (measured 2026-12-18: target ratio
+// 0.49; on packings 2 and 3 the ratios are 0.79 and 0.86; docs/liggghts.md, "The cycle's round
+// trip"). A TPO that ended on C3 in both engines would hide this: there Q_T = mu_p F_S,r by
+// construction, and the targets follow the shaft forces.
+void ExpectWithinTheBands(const nlohmann::json& lj, const nlohmann::json& bj) {
+  auto ratio = [&](const char* key) { return lj[key].get<double>() / bj[key].get<double>(); };
+  for (const char* k : {"F_S_r_peak", "F_S_r_target", "F_Tcyl_r_target"})
+    std::printf("  %-16s [N]  %.4g | %.4g | %.3f\n", k, bj[k].get<double>(), lj[k].get<double>(), ratio(k));
+  const double Wb = bj["work"]["W_tot"], Wl = lj["work"]["W_tot"];
+  std::printf("  W_tot            [J]  %.4g | %.4g | %.3f\n", Wb, Wl, Wl / Wb);
+  for (const char* k : {"F_S_r_peak", "F_S_r_target"}) {
+    EXPECT_GT(ratio(k), 0.5) << k;
+    EXPECT_LT(ratio(k), 2.0) << k;
+  }
+  EXPECT_GT(ratio("F_Tcyl_r_target"), 1.0 / 3.0);
+  EXPECT_LT(ratio("F_Tcyl_r_target"), 3.0);
+  EXPECT_GT(Wl / Wb, 0.5);
+  EXPECT_LT(Wl / Wb, 2.0);
+}
+
 TEST(LiggghtsCycleRoundTrip, EveryStageReachedWithTargetsOfBurrowsOrder) {
   if (!burrow_test::LiggghtsAvailable())
     GTEST_SKIP() << "liggghts or mpirun not found (Debian packages liggghts, openmpi-bin; scripts/install-deps.sh)";
@@ -134,40 +164,15 @@ TEST(LiggghtsCycleRoundTrip, EveryStageReachedWithTargetsOfBurrowsOrder) {
   EXPECT_NEAR(lj["cycle_deck"]["F_Tcyl_r_target"].get<double>(), lj["F_Tcyl_r_target"].get<double>(),
               1e-9 * lj["F_Tcyl_r_target"].get<double>());
 
-  // Against burrow's DEM on the same bed. The engines share the grains but not the anchors (six
-  // rigid staves with gaps against burrow's exact expanding cylinder), the force control (a sampled
-  // servo against burrow's wall dynamics), the peak test (in place and back against a copy of the
-  // state), and LIGGGHTS restarts the probe contacts' tangential history when the staves replace the
-  // solid anchors. The IP alone differed by 5-10 % in the work and up to 25 % in half-depth means of
-  // Q_T (docs/liggghts.md, the IP round trip), and the anchors' forces come from a few grains each:
-  // the band is a factor 2 on the forces that set the cycle (F_S,r,peak, and through it F_S,r,target;
-  // Q_T at the end of TPO through F_Tcyl,r,target) and on the total work. A factor-2 error in a
-  // stiffness, friction or radius (a diameter read as a radius) falls outside it.
-  auto ratio = [&](const char* key) { return lj[key].get<double>() / bj[key].get<double>(); };
+  // against burrow's DEM on the same bed (ExpectWithinTheBands says why the bands are what they are)
   std::printf("cycle on %s grains:        burrow | LIGGGHTS | ratio\n", bj["bed"]["particles"].dump().c_str());
-  for (const char* k : {"F_S_r_peak", "F_S_r_target", "F_Tcyl_r_target"})
-    std::printf("  %-16s [N]  %.4g | %.4g | %.3f\n", k, bj[k].get<double>(), lj[k].get<double>(), ratio(k));
-  const double Wb = bj["work"]["W_tot"], Wl = lj["work"]["W_tot"];
-  std::printf("  W_tot            [J]  %.4g | %.4g | %.3f\n", Wb, Wl, Wl / Wb);
+  ExpectWithinTheBands(lj, bj);
   for (int k = 0; k < 6; ++k)
     std::printf("  %-4s end %-4s | %-4s   work %.3g | %.3g J\n", names[k],
                 bj["stages"][k]["end"].get<std::string>().c_str(), lj["stages"][k]["end"].get<std::string>().c_str(),
                 bj["stages"][k]["work"].get<double>(), lj["stages"][k]["work"].get<double>());
   std::printf("  LIGGGHTS loop time %.1f s on 2 ranks, %lld steps\n", lj["solver"]["wall_time_s"].get<double>(),
               static_cast<long long>(lj["solver"]["steps"].get<double>()));
-  for (const char* k : {"F_S_r_peak", "F_S_r_target"}) {
-    EXPECT_GT(ratio(k), 0.5) << k;
-    EXPECT_LT(ratio(k), 2.0) << k;
-  }
-  // F_Tcyl,r,target within a factor 3: it carries Q_T's mean over TPO (PeriodMean), where on this
-  // packing LIGGGHTS' tip meets 0.31 N on average against burrow's 0.86 N (measured 2026-12-18:
-  // target ratio 0.49; on packings 2 and 3 the ratios are 0.79 and 0.86; docs/liggghts.md, "The
-  // cycle's round trip"). A TPO that ended on C3 in both engines would hide this: there Q_T = mu_p
-  // F_S,r by construction, and the targets follow the shaft forces.
-  EXPECT_GT(ratio("F_Tcyl_r_target"), 1.0 / 3.0);
-  EXPECT_LT(ratio("F_Tcyl_r_target"), 3.0);
-  EXPECT_GT(Wl / Wb, 0.5);
-  EXPECT_LT(Wl / Wb, 2.0);
   fs::remove_all(dir);
 }
 
@@ -232,19 +237,7 @@ TEST(LiggghtsCycleRoundTrip, WishedInPlaceWithTheTiltingCone) {
   const double tilt = std::asin(x / h);
   EXPECT_NEAR(point[2], surface - 0.035 - tip + h * (1.0 - std::cos(tilt)), 4.0 * v * dt);
   // the round trip's bands on the same bed, here on each engine's own settled bed around the probe
-  auto ratio = [&](const char* key) { return lj[key].get<double>() / bj[key].get<double>(); };
-  for (const char* k : {"F_S_r_peak", "F_S_r_target", "F_Tcyl_r_target"})
-    std::printf("  %-16s [N]  %.4g | %.4g | %.3f\n", k, bj[k].get<double>(), lj[k].get<double>(), ratio(k));
-  const double Wb = bj["work"]["W_tot"], Wl = lj["work"]["W_tot"];
-  std::printf("  W_tot            [J]  %.4g | %.4g | %.3f\n", Wb, Wl, Wl / Wb);
-  for (const char* k : {"F_S_r_peak", "F_S_r_target"}) {
-    EXPECT_GT(ratio(k), 0.5) << k;
-    EXPECT_LT(ratio(k), 2.0) << k;
-  }
-  EXPECT_GT(ratio("F_Tcyl_r_target"), 1.0 / 3.0);
-  EXPECT_LT(ratio("F_Tcyl_r_target"), 3.0);
-  EXPECT_GT(Wl / Wb, 0.5);
-  EXPECT_LT(Wl / Wb, 2.0);
+  ExpectWithinTheBands(lj, bj);
   fs::remove_all(both.dir);
 }
 
