@@ -102,7 +102,6 @@ void RunExport(const ExportArgs& a) {
         {"depth", deck.ip_depth},
         {"start_above_surface", deck.start_above_surface},
         {"steps", deck.ip_steps},
-        {"install", deck.wished_in_place ? "wished_in_place" : "ip"},
         {"output_every", deck.output_every}}},
       {"settle", {{"max_steps", deck.settle_max_steps}, {"check", deck.settle_check}}},
       {"box", {{"lo", deck.box.lo}, {"hi", deck.box.hi}}},
