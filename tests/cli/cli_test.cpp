@@ -144,7 +144,9 @@ TEST(Cli, RunCycleWritesSummaryTimeSeriesAndFigures) {
   EXPECT_GT(j["work"]["W_tot"].get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
   EXPECT_TRUE(fs::exists(out / "summary.json"));
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) EXPECT_TRUE(fs::exists(out / "forces.png"));
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(fs::exists(out / "forces.png"));
+  }
   // the time series spans the cycle: its last time is the last stage's end
   std::ifstream ts(out / "timeseries.csv");
   std::string line, last;
@@ -251,22 +253,6 @@ TEST(Cli, TargetsStageSkipsTheCycle) {
   EXPECT_EQ(jt["status"], "targets_only");
   EXPECT_FALSE(jt.contains("stages"));  // no cycle was integrated
   EXPECT_NEAR(jt["F_S_r_target"].get<double>(), jc["F_S_r_target"].get<double>(), 1e-9 * jc["F_S_r_target"].get<double>());
-}
-
-
-TEST(Cli, InterruptedCalibrationSavesItsBestPoint) {
-  // SIGINT half-way: the run stops at the next evaluation and writes the best point so far
-  fs::path out = TempDir("interrupt");
-  std::string cmd = std::string("cd ") + BURROW_SOURCE_DIR + " && timeout -s INT 3 " + BURROW_CLI +
-                    " calibrate calibration/paper.toml --no-plots --out " + out.string() + " >/dev/null 2>&1";
-  std::system(cmd.c_str());
-  ASSERT_TRUE(fs::exists(out / "calibration.json"));
-  auto j = nlohmann::json::parse(std::ifstream(out / "calibration.json"));
-  EXPECT_TRUE(j["interrupted"].get<bool>());
-  EXPECT_LE(j["objective_after"].get<double>(), j["objective_before"].get<double>());
-  Result run = Burrow("run scenes/paper.toml --stage inputs --params " + (out / "parameters.toml").string());
-  EXPECT_EQ(run.status, 0) << run.err;
-  fs::remove_all(out);
 }
 
 

@@ -289,12 +289,17 @@ TEST(Interrupt, CalibrateWritesTheBestPointSoFarAndExits130) {
   const fs::path out = dir / "out";
   Background run("calibrate calibration/paper.toml --no-plots --out " + out.string(), dir);
   ASSERT_TRUE(run.WaitFor("evaluations, best objective")) << run.err();
+  // twice, as `timeout -s INT` sends it (to the process, then to its process group): one request
+  run.Signal(SIGINT);
   run.Signal(SIGINT);
   EXPECT_EQ(run.Wait(), kExitInterrupted) << run.err();
   auto j = ReadJson(out / "calibration.json");
   EXPECT_EQ(j["status"], "interrupted") << j.dump(1);
   EXPECT_TRUE(j["interrupted"].get<bool>());
-  EXPECT_TRUE(fs::exists(out / "parameters.toml"));
+  EXPECT_LE(j["objective_after"].get<double>(), j["objective_before"].get<double>());
+  // the best point so far is a parameter file the model runs with
+  auto run_best = Burrow("run scenes/paper.toml --stage inputs --params " + (out / "parameters.toml").string());
+  EXPECT_EQ(run_best.status, 0) << run_best.err;
   fs::remove_all(dir);
 }
 
