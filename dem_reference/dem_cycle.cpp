@@ -307,7 +307,7 @@ class PeakDriver : public ProbeDriver {
     if (dt > 0.0 && ++steps_ % 20 == 0) {
       out.ER.push_back(ER), out.F_S_r.push_back(F_);
       steady_ = curve_.Add(ER, F_);
-      out.F_peak = curve_.largest(), out.ER_at_peak = curve_.ER_at_largest(), out.last_rise = curve_.last_rise();
+      out.F_peak = curve_.peak(), out.ER_at_peak = curve_.ER_at_peak(), out.last_rise = curve_.last_rise();
       if (steady_) return false;
       if (poll_ && steps_ % 2000 == 0 && !poll_(ER, F_)) {
         interrupted_ = true;
@@ -362,6 +362,16 @@ bool PeakCurve::Add(double ER, double F) {
   if (largest_.empty() || F > before_all) ER_at_largest_ = ER;
   ER_.push_back(ER);
   largest_.push_back(std::max(F, before_all));
+  sum_.push_back((sum_.empty() ? 0.0 : sum_.back()) + F);
+  // the window (ER - window, ER]: samples window_start_ .. newest; whole once it starts after the first
+  const size_t n = ER_.size();
+  while (ER_[window_start_] <= ER - crit_.window) ++window_start_;
+  if (window_start_ > 0) {
+    const size_t before = window_start_ - 1;  // the sample just outside the window
+    const double mean = (sum_[n - 1] - sum_[before]) / double(n - 1 - before);
+    if (!whole_window_ || mean > peak_mean_) peak_mean_ = mean, ER_at_peak_ = ER - 0.5 * crit_.window;
+    whole_window_ = true;
+  }
   if (ER < crit_.window) return false;
   // the largest force up to one window earlier (samples ascend in ER)
   auto it = std::upper_bound(ER_.begin(), ER_.end(), ER - crit_.window);
@@ -371,6 +381,15 @@ bool PeakCurve::Add(double ER, double F) {
   last_rise_ = largest() / before - 1.0;
   if (last_rise_ >= crit_.rise) rose_ = true;
   return crit_.rise > 0.0 && rose_ && last_rise_ < crit_.rise;
+}
+
+double PeakCurve::peak() const {
+  if (whole_window_ || sum_.empty()) return peak_mean_;
+  return sum_.back() / double(sum_.size());
+}
+double PeakCurve::ER_at_peak() const {
+  if (whole_window_ || ER_.empty()) return ER_at_peak_;
+  return 0.5 * (ER_.front() + ER_.back());
 }
 
 ShaftPeakTest RunShaftPeakTest(const DemModel& model, DemState& state, DemWorkspace& ws, const ProbeDimensions& d,

@@ -133,8 +133,9 @@ class DemCycleMachine : public ProbeDriver {
 
 /// The constant-velocity shaft expansion that gives F_S,r,peak (sec. 3, Step I; Fig. 7's dashed
 /// lines): the shaft expands at `velocity` [m/s] until its force is steady ("the value is constant for
-/// further expansion") or to ER_max; the curve holds the filtered F_S,r against ER_S; peak = its
-/// largest value.
+/// further expansion") or to ER_max; the curve holds the filtered F_S,r against ER_S; peak = the
+/// largest mean of the curve over `window` of ER_S (the steady value: the largest single sample
+/// would add the grains' noise, 10 % of the force at 1/6 g, 1-2 % at 1 and 15 g).
 /// Steady: the largest filtered force so far exceeds the largest up to `window` of ER_S earlier by
 /// less than `rise` of it (the largest, not the current value: the grains' noise neither ends the
 /// test early nor keeps it going), after it has once risen by more (a shaft that has not yet met
@@ -150,20 +151,27 @@ class PeakCurve {
   explicit PeakCurve(const PeakCriterion& c) : crit_(c) {}
   /// Adds (ER_S, F_S,r) with ER_S ascending; returns whether the force is now steady.
   bool Add(double ER, double F);
-  double largest() const { return largest_.empty() ? 0.0 : largest_.back(); }  ///< [N]
+  double largest() const { return largest_.empty() ? 0.0 : largest_.back(); }  ///< [N] largest sample
   double ER_at_largest() const { return ER_at_largest_; }                      ///< [-]
+  /// [N] F_S,r,peak: the largest mean over `window` of ER_S (every window that starts at or after
+  /// the first sample); the mean of all samples while none spans a whole window
+  double peak() const;
+  double ER_at_peak() const;  ///< [-] the middle of that window
   double last_rise() const { return last_rise_; }  ///< [-] see ShaftPeakTest::last_rise
 
  private:
   PeakCriterion crit_;
-  std::vector<double> ER_, largest_;  // [-], [N] the largest force up to each sample
+  std::vector<double> ER_, largest_, sum_;  // [-], [N] the largest force up to each sample, [N] prefix sums
   double ER_at_largest_ = 0.0, last_rise_ = 0.0;
+  double peak_mean_ = 0.0, ER_at_peak_ = 0.0;  // over whole windows
+  bool whole_window_ = false;                  // one has been seen
+  size_t window_start_ = 0;                    // the first sample of the window ending at the newest
   bool rose_ = false;
 };
 
 struct ShaftPeakTest {
-  double F_peak = 0.0;               ///< [N]
-  double ER_at_peak = 0.0;           ///< [-]
+  double F_peak = 0.0;               ///< [N] PeakCurve::peak
+  double ER_at_peak = 0.0;           ///< [-] PeakCurve::ER_at_peak
   std::vector<double> ER, F_S_r;     ///< [-], [N] (one row per 20 steps)
   double ER_end = 0.0;               ///< [-] where the test ended
   /// [-] (largest force so far) / (largest `window` earlier) - 1 at the end (0 before one window)

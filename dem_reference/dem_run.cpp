@@ -766,7 +766,10 @@ bool CycleStage(Context& c) {
   res.peak_ran = true;
   const ShaftPeakTest& peak = res.peak;
   c.probe_steps += peak.steps;
+  // the largest single (filtered) sample beside the peak, the largest mean over the steady window
+  const double largest_sample = peak.F_S_r.empty() ? 0.0 : *std::max_element(peak.F_S_r.begin(), peak.F_S_r.end());
   res.json["peak_test"] = {{"F_S_r_peak", peak.F_peak}, {"ER_at_peak", peak.ER_at_peak},
+                              {"F_S_r_largest_sample", largest_sample},
                               {"velocity", sc.cycle.peak_velocity}, {"ER_end", sc.dem.peak_expansion},
                               {"steady_window", crit.window}, {"steady_rise", crit.rise}, {"last_rise", peak.last_rise},
                               {"steps", peak.steps}, {"status", peak.status}, {"ER_reached", peak.ER_end}};

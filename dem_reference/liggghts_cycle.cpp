@@ -345,7 +345,7 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
   d << "# ---- the stage machine's state (redefined between chunks)\n";
   for (const char* v : {"kin_S", "srv_S", "ctl_S", "Fapp_S", "kin_T", "srv_T", "ctl_T", "Fapp_T", "osc", "fail", "u_S",
                         "u_T", "adv_T", "adv_S", "W_SE", "W_TP", "W_TO", "W_TAE", "W_SC", "W_SR", "W_TAC", "W_tot",
-                        "stage", "nchunk", "mF_S", "mF_T", "mQ_T", "mQ_S", "QSmax", "Fpk", "held", "cycle_step0"})
+                        "stage", "nchunk", "mF_S", "mF_T", "mQ_T", "mQ_S", "QSmax", "Fpk", "pkn", "held", "cycle_step0"})
     d << "variable " << v << " equal 0\n";
   d << "variable gain_S equal 0\nvariable gain_T equal 0\nvariable osc_step0 equal 0\n"
     << "variable vz_tip equal " << N(wip ? 0.0 : -sc.ip.velocity) << "\nvariable vz_sh equal "
@@ -383,8 +383,18 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
     d << "fix move_" << tip[k] << " all move/mesh mesh " << tip[k] << " linear/variable v_vx_" << tip[k] << " v_vy_"
       << tip[k] << " v_vz_T\n";
   }
+  // F_S,r,peak as burrow's PeakCurve::peak: the largest mean over dem.peak_steady_window of ER_S, at
+  // the peak test's constant velocity K chunks (all of the expansion's chunks if it has fewer). The
+  // window's fix runs from here (a fix defined later gets no samples in runs without set-up, "pre
+  // no"); the peak test takes its value once K of its own chunks have run.
+  const long pk_chunks = long(std::ceil(out.peak_expansion * R_S / (cy.peak_velocity * out.chunk * dt) * (1.0 - 1e-12)));
+  const long K_pk = std::clamp(std::lround(sc.dem.peak_steady_window * R_S / (cy.peak_velocity * out.chunk * dt)), 1L,
+                               std::max(1L, pk_chunks));
+  const std::string Kpk = std::to_string(K_pk);
   d << "# the stage machine's chunk means (loads sampled every " << Kc << " steps): f_cyc[1..5] = F_S F_T Q_T Q_S |F_x|\n"
     << "fix cyc all ave/time " << Kc << " " << out.chunk / Kc << " " << C << " v_F_S v_F_T v_Q_T v_Q_S v_absF_x\n"
+    << "# the peak test's window: the mean of the last " << Kpk << " chunk means of F_S\n"
+    << "fix pkwin all ave/time " << Kc << " " << out.chunk / Kc << " " << C << " v_F_S ave window " << Kpk << "\n"
     << "# cycle.txt: step, t [s], stage (0 IP and peak test, 1-6 SE..TAC), ER_S, ER_T [-], F_S_r, F_Tcyl_r, Q_T,\n"
        "# Q_S [N], tip and shaft advance [m], W_tot [J]\n"
     << "fix cyc_out all ave/time " << C << " 1 " << C
@@ -452,11 +462,13 @@ LiggghtsCycleDeck LiggghtsCycleText(const Scene& sc, const LiggghtsCycleInput& i
       ")\n";
   d << "if \"${cycle_probe_chunks} > 0\" then \"jump SELF cycle_probe\"\n";
   d << "\n# ---- F_S,r,peak: the shaft expands at cycle.peak_velocity = " << N(v_pk) << " m/s to ER_S = dem.peak_expansion = "
-    << N(out.peak_expansion) << "\n# (no steadiness test); the largest chunk mean of F_S,r is the peak. It runs in place and the shaft\n"
-       "# contracts back at the same velocity (burrow's DEM expands a copy of the state)\n"
-    << "label PK_loop\n" << pk_out << run << update << "variable Fpk equal $(" << Pick("v_mF_S>v_Fpk", "v_mF_S", "v_Fpk") << ")\n"
+    << N(out.peak_expansion) << "\n# (no steadiness test); the peak is the largest mean of F_S,r over dem.peak_steady_window = "
+    << N(sc.dem.peak_steady_window) << " of ER_S\n# (" << Kpk << " chunks, or all of the expansion's if it has fewer). It runs in place "
+       "and the shaft\n# contracts back at the same velocity (burrow's DEM expands a copy of the state)\n"
+    << "label PK_loop\n" << pk_out << run << update << "variable pkn equal $(v_pkn+1)\n"
+    << "variable Fpk equal $(" << Pick("v_pkn<" + Kpk, "0", Pick("v_pkn==" + Kpk + "||f_pkwin>v_Fpk", "f_pkwin", "v_Fpk")) << ")\n"
     << "if \"$(v_u_S>=" << N(u_pk) << "*(1-1e-9)) == 1\" then \"jump SELF PK_back\"\njump SELF PK_loop\n"
-    << "label PK_back\nprint \"burrow: peak test F_S_r_peak ${Fpk} ER_S $(v_u_S/" << N(R_S) << ")\"\n"
+    << "label PK_back\nunfix pkwin\nprint \"burrow: peak test F_S_r_peak ${Fpk} ER_S $(v_u_S/" << N(R_S) << ")\"\n"
     << "label PKB_loop\nvariable kin_S equal $(0-(" << Pick("v_u_S>=" + N(v_pk) + "*" + TC, N(v_pk), "v_u_S/" + TC)
     << "))\n" << run << update << "if \"$(v_u_S<=1e-12) == 1\" then \"jump SELF PK_done\"\njump SELF PKB_loop\n"
     << "label PK_done\nvariable kin_S equal 0\nvariable u_S equal 0\n"

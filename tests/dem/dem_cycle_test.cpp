@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <random>
 
 #include "common/error.h"
 #include "dem_reference/bed_prepare.h"
@@ -373,11 +374,36 @@ TEST(PeakCurve, SteadyWhereTheRiseOverTheWindowFallsBelowTheFraction) {
   EXPECT_NEAR(steady_at, expected, 2 * dER);
   EXPECT_NEAR(saturating.largest(), F(steady_at), 1e-9);
   EXPECT_NEAR(saturating.ER_at_largest(), steady_at, 1e-12);
+  // the peak: the mean over the last window, F's integral over it / 0.05, at its middle
+  const double window_mean = 1000.0 * (1.0 - (std::exp(-(steady_at - 0.05) / 0.05) - std::exp(-steady_at / 0.05)));
+  EXPECT_NEAR(saturating.peak(), window_mean, 0.5);
+  EXPECT_LT(saturating.peak(), saturating.largest());
+  EXPECT_NEAR(saturating.ER_at_peak(), steady_at - 0.025, 1e-12);
+}
+
+// F_S,r,peak is the steady value, not the noise's maximum: a plateau with +-10 % noise (as at 1/6 g)
+// gives its mean within 1 %, where the largest sample is 10 % above it
+TEST(PeakCurve, ThePeakIsTheLargestWindowMeanNotTheNoisesMaximum) {
+  PeakCriterion c;  // window 0.05
+  PeakCurve noisy(c);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> noise(-0.1, 0.1);
+  const double dER = 1e-5;  // about the samples of the reference's peak test
+  for (double ER = dER; ER <= 0.27; ER += dER) noisy.Add(ER, 170.0 * std::min(1.0, ER / 0.1) * (1.0 + noise(rng)));
+  EXPECT_GT(noisy.largest(), 1.09 * 170.0);
+  EXPECT_NEAR(noisy.peak(), 170.0, 0.01 * 170.0);
+  // fewer samples than one window: their mean
+  PeakCurve short_test(c);
+  short_test.Add(0.01, 100.0);
+  short_test.Add(0.02, 200.0);
+  EXPECT_DOUBLE_EQ(short_test.peak(), 150.0);
+  EXPECT_DOUBLE_EQ(short_test.ER_at_peak(), 0.015);
 }
 
 // a flat start is not the peak; a spike in the plateau neither ends the test before a window has
-// passed nor keeps it going; with rise 0 the test never ends by steadiness
-TEST(PeakCurve, NoiseSpikeIsTheLargestForceAndNoTestWithRiseZero) {
+// passed nor keeps it going, and moves the peak by its share of the window; with rise 0 the test
+// never ends by steadiness
+TEST(PeakCurve, ASpikeIsTheLargestSampleNotThePeakAndNoTestWithRiseZero) {
   PeakCriterion c;
   const double dER = 1e-3;
   PeakCurve flat(c);
@@ -391,6 +417,7 @@ TEST(PeakCurve, NoiseSpikeIsTheLargestForceAndNoTestWithRiseZero) {
   EXPECT_NEAR(steady_at, 0.25, 1.5 * dER);  // one window after the spike (0.2) raised the largest force
   EXPECT_DOUBLE_EQ(flat.largest(), 1500.0);
   EXPECT_NEAR(flat.ER_at_largest(), 0.2, 1e-9);
+  EXPECT_NEAR(flat.peak(), 1000.0 + 500.0 / 50.0, 1e-6);  // the spike is one sample of the window's 50
 
   c.rise = 0.0;
   PeakCurve off(c);

@@ -250,6 +250,23 @@ TEST(LiggghtsCycleDeck, StagesCriteriaRulesAndVariableOrder) {
   EXPECT_NE(d.find("$(v_adv_T>=" + FormatValue(AdvanceLimit(cy, 2.0 * dims.cone_radius)) + "*(1-1e-9))"),
             std::string::npos);
   EXPECT_NE(d.find("variable F_S_target equal $(" + FormatValue(cy.target_fraction) + "*v_Fpk)"), std::string::npos);
+  // F_S,r,peak as PeakCurve::peak: the largest mean over dem.peak_steady_window of ER_S, the
+  // chunks that span it at the peak test's constant velocity
+  // (defined with the chunk means: a fix defined later gets no samples in runs without set-up)
+  const double T = deck.cycle_chunk * deck.dt, R_S = dims.shaft_radius;
+  const long K = std::min(std::lround(L.scene.dem.peak_steady_window * R_S / (cy.peak_velocity * T)),
+                          long(std::ceil(L.scene.dem.peak_expansion * R_S / (cy.peak_velocity * T))));
+  EXPECT_GT(K, 1);
+  const std::string K_text = std::to_string(K);
+  const size_t pkwin = d.find("fix pkwin all ave/time 10 " + std::to_string(deck.cycle_chunk / 10) + " " +
+                              std::to_string(deck.cycle_chunk) + " v_F_S ave window " + K_text + "\n");
+  ASSERT_NE(pkwin, std::string::npos);
+  EXPECT_GT(pkwin, d.find("fix cyc all ave/time"));
+  EXPECT_LT(pkwin, d.find("run $(ceil(step/"));  // before the run with set-up that aligns the chunks
+  EXPECT_NE(d.find("variable Fpk equal $((v_pkn<" + K_text + ")*(0)+(1-(v_pkn<" + K_text + "))*((v_pkn==" + K_text +
+                   "||f_pkwin>v_Fpk)*(f_pkwin)+"),
+            std::string::npos);
+  EXPECT_LT(d.find("label PK_back\nunfix pkwin"), d.find("variable F_S_target equal"));
   // TipAnchorTarget: (Q_S,max + Q_T at the end of TPO) / soil.friction
   EXPECT_NE(d.find("variable F_T_target equal $((v_QSmax+v_QT_end)/" + FormatValue(0.27) + ")"), std::string::npos);
   // C3, mu_p, on Q_T's mean over each completed period of the oscillation (PeriodMean)
