@@ -6,8 +6,9 @@
 // its outputs and exits with status 130 (cli/interrupt.h), the Python module raises
 // burrow.Interrupted (python/). A second signal more than a second after the first ends the
 // process at once (the default action); a repeat within that second is the same request (`timeout
-// -s INT` sends the signal to the process and again to its process group). The previous handlers are restored when the scope ends; a signal
-// that was ignored when the scope began (a background job of a script) stays ignored.
+// -s INT` sends the signal to the process and again to its process group). The previous handlers
+// are restored when the scope ends; a signal that was ignored when the scope began (a background
+// job of a script) stays ignored.
 #pragma once
 
 #include <functional>
