@@ -411,7 +411,7 @@ constexpr int kExplicitInterpolantDegree = 3;
 // measured with all 13 states and works in the vector, of which the 5 left out now have no rate
 // and so no error: the tolerances are scaled by sqrt(13 / 8) so that the norm, and with it every
 // step, stays what it was.
-const double kExplicitNormScale = std::sqrt(double(kStates + kWorks) / kExplicitSize);
+const double kExplicitNormScale = std::sqrt(double(int(kStates) + int(kWorks)) / kExplicitSize);
 
 class Integrator {
  public:

@@ -48,9 +48,12 @@ void ExpectLimitsHoldOnEveryCycle(const SizingResult& r, const SizingSpec& spec)
       EXPECT_LE(st.F_Tcyl_r_end, F) << StageName(st.stage) << " of cycle " << st.cycle;
     }
   }
-  if (spec.limits.energy_budget > 0) EXPECT_LE(run.work.total(), spec.limits.energy_budget);
-  if (spec.limits.max_diameter > 0)
+  if (spec.limits.energy_budget > 0) {
+    EXPECT_LE(run.work.total(), spec.limits.energy_budget);
+  }
+  if (spec.limits.max_diameter > 0) {
     EXPECT_LE(r.scene.probe.shaft_diameter * (1 + r.scene.cycle.ER_S_max), spec.limits.max_diameter);
+  }
   // the result's measures are this run's
   RunMeasures m = MeasureRun(r.scene, run, spec.target_depth);
   EXPECT_DOUBLE_EQ(m.F_max(), r.measures.F_max());

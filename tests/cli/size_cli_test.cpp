@@ -134,7 +134,8 @@ TEST(SizeCli, ConfidenceChecksTheLimitsAtTheUpperBounds) {
 
 TEST(SizeCli, BadConfidenceIsRefusedWithOneLine) {
   fs::path dir = TempDir("badconf");
-  for (const std::string& P : {"0", "1", "1.5", "-0.2", "abc", "0.9x"}) {
+  for (const char* text : {"0", "1", "1.5", "-0.2", "abc", "0.9x"}) {
+    const std::string P = text;
     Result r = Burrow("size --gravity moon --depth 0.5 --max-force 400 --confidence " + P + " --out " + dir.string());
     EXPECT_EQ(r.status, 2) << P << r.err;
     EXPECT_TRUE(r.out.empty()) << P;
@@ -151,8 +152,9 @@ TEST(SizeCli, BadConfidenceIsRefusedWithOneLine) {
 
 TEST(SizeCli, BadBoxIsRefusedWithOneLine) {
   fs::path dir = TempDir("badbox");
-  for (const std::string& box : {"shaft_diamter=0.01:0.1", "shaft_length=0.3:0.2", "target_fraction=0.5:1.5",
-                                 "ER_S_max=x:0.3"}) {
+  for (const char* text : {"shaft_diamter=0.01:0.1", "shaft_length=0.3:0.2", "target_fraction=0.5:1.5",
+                           "ER_S_max=x:0.3"}) {
+    const std::string box = text;
     Result r = Burrow("size --gravity moon --depth 0.5 --box " + box + " --out " + dir.string());
     EXPECT_EQ(r.status, 2) << box;
     EXPECT_TRUE(r.out.empty()) << box;

@@ -117,8 +117,9 @@ TEST(DemStress, StiffnessTimeStepAndGravityExtremesEndOkOrNamed) {
         std::string what = "G = " + FormatValue(G) + " Pa, safety " + FormatValue(safety) + ", g_z = " +
                            FormatValue(gz) + " m/s2";
         ExpectContract(m, s, sum, n_steps, what);
-        if (G >= 1e7 && safety <= 0.2 && std::fabs(gz) <= 100.0)
+        if (G >= 1e7 && safety <= 0.2 && std::fabs(gz) <= 100.0) {
           EXPECT_EQ(sum.status, DemStatus::kOk) << what << ": " << sum.BriefReport();
+        }
         (sum.status == DemStatus::kOk ? ok : stopped)++;
       }
   // the grid reaches both outcomes: the extremes are extreme enough to stop some runs
@@ -155,7 +156,9 @@ TEST(DemStress, OneGrainUnderTinyAndHugeGravity) {
     o.n_steps = 3000;
     DemSummary sum = DemAdvance(m, s, ws, o);
     ExpectContract(m, s, sum, o.n_steps, "g_z = " + FormatValue(gz) + " m/s2");
-    if (std::fabs(gz) <= 1e3) EXPECT_EQ(sum.status, DemStatus::kOk) << sum.BriefReport();
+    if (std::fabs(gz) <= 1e3) {
+      EXPECT_EQ(sum.status, DemStatus::kOk) << sum.BriefReport();
+    }
   }
 }
 

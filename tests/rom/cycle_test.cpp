@@ -209,7 +209,9 @@ TEST(Cycle, StressTestNeverReturnsNaNOrHangs) {
     EXPECT_TRUE(known.count(RunStatusName(r.status))) << r.status;
     ExpectFinite(r);
     EXPECT_LT(r.solver.wall_time_s, 5.0);
-    if (r.status != RunStatus::Ok) EXPECT_FALSE(r.message.empty()) << r.status;
+    if (r.status != RunStatus::Ok) {
+      EXPECT_FALSE(r.message.empty()) << r.status;
+    }
     ok += r.status == RunStatus::Ok;
   }
   EXPECT_GT(ok, 10);  // most of the space burrows

@@ -50,7 +50,7 @@ TEST(TableStress, RandomScenesAcrossTheBoundsNeverGiveNaNOrHang) {
     if (d.key.rfind("soil.", 0) && d.key.rfind("probe.", 0) && d.key.rfind("rom.", 0) && d.key.rfind("cycle.", 0) &&
         d.key.rfind("ip.", 0))
       continue;
-    if (d.key == "cycle.cycles" || d.key == "cycle.target_depth" || !d.real && !d.integer) continue;
+    if (d.key == "cycle.cycles" || d.key == "cycle.target_depth" || (!d.real && !d.integer)) continue;
     keys.push_back(&d);
   }
   ASSERT_GT(keys.size(), 30u);
@@ -86,7 +86,9 @@ TEST(TableStress, RandomScenesAcrossTheBoundsNeverGiveNaNOrHang) {
     ++statuses[RunStatusName(r.status)];
     EXPECT_TRUE(known.count(RunStatusName(r.status))) << r.status << " at " << what;
     EXPECT_TRUE(Finite(r)) << "non-finite output at " << what;
-    if (r.status != RunStatus::Ok) EXPECT_FALSE(r.message.empty()) << r.status << " without a message at " << what;
+    if (r.status != RunStatus::Ok) {
+      EXPECT_FALSE(r.message.empty()) << r.status << " without a message at " << what;
+    }
     EXPECT_LT(r.solver.wall_time_s, 10.0) << what;
     slowest = std::max(slowest, r.solver.wall_time_s);
     ok += r.status == RunStatus::Ok;
