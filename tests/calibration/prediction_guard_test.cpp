@@ -81,29 +81,29 @@ constexpr Guard kStudyGuards[] = {
 // measured by burrow calibrate calibration/dem_reference.toml (fitted rows, then held-out; printed
 // by python3 scripts/prediction_guard_rows.py --fitted out/calibrate_dem_reference/calibration.json)
 constexpr Guard kDemGuards[] = {
-    {"F_S_r_target", 15.0, "12115.400655928002 N", 0.0415},
-    {"F_S_r_target", 15.0, "9569.54506401692 N", 0.2135},
-    {"ER_S_after_SE", 15.0, "0.15727868924217542", 0.0993},
-    {"ER_S_after_SE", 15.0, "0.0926521390175221", 0.5290},
-    {"v_S_r_mean_SE", 15.0, "0.060120790090964216 m/s", 0.0427},
-    {"v_S_r_mean_SE", 15.0, "0.05549884239694966 m/s", 0.0371},
+    {"F_S_r_target", 15.0, "12115.400655928002 N", 0.0421},
+    {"F_S_r_target", 15.0, "9569.54506401692 N", 0.2128},
+    {"ER_S_after_SE", 15.0, "0.15727868924217542", 0.0983},
+    {"ER_S_after_SE", 15.0, "0.0926521390175221", 0.5306},
+    {"v_S_r_mean_SE", 15.0, "0.060120790090964216 m/s", 0.0424},
+    {"v_S_r_mean_SE", 15.0, "0.05549884239694966 m/s", 0.0374},
     {"tpo_end", 15.0, "C4", 0.0000},
     {"tpo_end", 15.0, "C4", 0.0000},
     {"tpo_advance", 15.0, "0.03560001586276729 m", 0.0000},
     {"tpo_advance", 15.0, "0.03560001586276729 m", 0.0000},
-    {"ER_S_after_TPO", 15.0, "0.2742521245196173", 0.2543},
-    {"ER_S_after_TPO", 15.0, "0.17487033416921413", 0.1695},
-    {"W_tot", 15.0, "1004.1249110462398 J", 0.0030},
-    {"W_tot", 15.0, "1017.3460317663519 J", 0.0159},
+    {"ER_S_after_TPO", 15.0, "0.2742521245196173", 0.2542},
+    {"ER_S_after_TPO", 15.0, "0.17487033416921413", 0.1697},
+    {"W_tot", 15.0, "1004.1249110462398 J", 0.0031},
+    {"W_tot", 15.0, "1017.3460317663519 J", 0.0160},
     {"W_TO_share", 15.0, "0.9063794306304679", 0.0324},
     {"W_TO_share", 15.0, "0.9254311755794451", 0.0111},
     {"F_S_r_target", 1.0, "868.7087348351323 N", 0.0723},
-    {"ER_S_after_SE", 1.0, "0.16652342769899803", 0.2383},
-    {"v_S_r_mean_SE", 1.0, "0.01232903565996341 m/s", 0.4040},
+    {"ER_S_after_SE", 1.0, "0.16652342769899803", 0.2384},
+    {"v_S_r_mean_SE", 1.0, "0.01232903565996341 m/s", 0.4046},
     {"tpo_end", 1.0, "C3", 1.0000},
     {"tpo_advance", 1.0, "0.017089302043016785 m", 1.0832},
-    {"ER_S_after_TPO", 1.0, "0.3672870843661916", 0.4649},
-    {"W_tot", 1.0, "42.01911454492579 J", 0.5887},
+    {"ER_S_after_TPO", 1.0, "0.3672870843661916", 0.4651},
+    {"W_tot", 1.0, "42.01911454492579 J", 0.5886},
     {"W_TO_share", 1.0, "0.6771642062364379", 0.3814},
 };
 
@@ -170,7 +170,7 @@ TEST(PredictionGuard, TheDemReferenceStaysAsAccurateAsShipped) {
   int checked = CheckGuards(src + "/scenes/dem_reference.toml",
                             {src + "/data/calibrated/dem_reference_soil.toml", src + "/calibration/dem_reference_model.toml",
                              src + "/data/calibrated/dem_reference_closures.toml"},
-                            src + "/data/dem/reference/dataset.json", {{15.0, "15", "0.5559"}, {1.0, "1", "0.8994"}},
+                            src + "/data/dem/reference/dataset.json", {{15.0, "15", "0.5521"}, {1.0, "1", "0.9058"}},
                             kDemGuards, std::size(kDemGuards));
   EXPECT_EQ(checked, int(std::size(kDemGuards)));
 }
