@@ -363,20 +363,17 @@ bool PeakCurve::Add(double ER, double F) {
   ER_.push_back(ER);
   largest_.push_back(std::max(F, before_all));
   sum_.push_back((sum_.empty() ? 0.0 : sum_.back()) + F);
-  // the window (ER - window, ER]: samples window_start_ .. newest; whole once it starts after the first
-  const size_t n = ER_.size();
+  // the window (ER - window, ER]: samples window_start_ .. newest; whole once it starts after the
+  // first sample (window_start_ never falls back: once whole, every later window is)
+  const bool first_whole = window_start_ == 0;
   while (ER_[window_start_] <= ER - crit_.window) ++window_start_;
-  if (window_start_ > 0) {
-    const size_t before = window_start_ - 1;  // the sample just outside the window
-    const double mean = (sum_[n - 1] - sum_[before]) / double(n - 1 - before);
-    if (!whole_window_ || mean > peak_mean_) peak_mean_ = mean, ER_at_peak_ = ER - 0.5 * crit_.window;
-    whole_window_ = true;
-  }
+  if (window_start_ == 0) return false;
+  const size_t n = ER_.size(), outside = window_start_ - 1;  // the newest sample at or before ER - window
+  const double mean = (sum_[n - 1] - sum_[outside]) / double(n - 1 - outside);
+  if (first_whole || mean > peak_mean_) peak_mean_ = mean, ER_at_peak_ = ER - 0.5 * crit_.window;
   if (ER < crit_.window) return false;
-  // the largest force up to one window earlier (samples ascend in ER)
-  auto it = std::upper_bound(ER_.begin(), ER_.end(), ER - crit_.window);
-  if (it == ER_.begin()) return false;
-  const double before = largest_[size_t(it - ER_.begin()) - 1];
+  // steadiness: the largest force against the largest up to one window earlier (at `outside`)
+  const double before = largest_[outside];
   if (before <= 0.0) return false;
   last_rise_ = largest() / before - 1.0;
   if (last_rise_ >= crit_.rise) rose_ = true;
@@ -384,11 +381,11 @@ bool PeakCurve::Add(double ER, double F) {
 }
 
 double PeakCurve::peak() const {
-  if (whole_window_ || sum_.empty()) return peak_mean_;
+  if (window_start_ > 0 || sum_.empty()) return peak_mean_;
   return sum_.back() / double(sum_.size());
 }
 double PeakCurve::ER_at_peak() const {
-  if (whole_window_ || ER_.empty()) return ER_at_peak_;
+  if (window_start_ > 0 || ER_.empty()) return ER_at_peak_;
   return 0.5 * (ER_.front() + ER_.back());
 }
 

@@ -164,8 +164,7 @@ class PeakCurve {
   std::vector<double> ER_, largest_, sum_;  // [-], [N] the largest force up to each sample, [N] prefix sums
   double ER_at_largest_ = 0.0, last_rise_ = 0.0;
   double peak_mean_ = 0.0, ER_at_peak_ = 0.0;  // over whole windows
-  bool whole_window_ = false;                  // one has been seen
-  size_t window_start_ = 0;                    // the first sample of the window ending at the newest
+  size_t window_start_ = 0;  // the first sample of the window ending at the newest (0: none whole yet)
   bool rose_ = false;
 };
 
